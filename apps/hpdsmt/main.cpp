@@ -1,3 +1,64 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+// hpdsmt: build multi-triangulations with provably well-shaped triangles and extract
+// adaptive meshes from them. This file only wires the subcommands and maps errors to
+// exit codes: 0 success, 1 bad input or failed run, 2 usage error.
 #include <iostream>
-int main() { std::cout << "hpdsmt\n"; return 0; }
+#include <vector>
+
+#include "commands.h"
+#include "hpdsmt/mesh/exceptions.h"
+#include "hpdsmt/util/hash.h"
+#include "hpdsmt/version.h"
+
+namespace hpdsmt::cli {
+
+nlohmann::json report_header(const std::string& command, const std::string& input_file) {
+  nlohmann::json j;
+  j["tool"] = "hpdsmt";
+  j["version"] = version_string;
+  j["command"] = command;
+  j["input"] = input_file;
+  j["input_hash_fnv1a64"] = file_hash_hex(input_file);
+  return j;
+}
+
+void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << '\n'; }
+
+}  // namespace hpdsmt::cli
+
+int main(int argc, char** argv) {
+  CLI::App app{"hpdsmt: hierarchical Poisson disk sampling multi-triangulations of closed surfaces.\n"
+               "Adaptive meshes with provably well-shaped triangles and bounded Hausdorff distance."};
+  app.set_version_flag("--version", std::string("hpdsmt ") + hpdsmt::version_string);
+  app.require_subcommand(1);
+  std::vector<std::pair<CLI::App*, hpdsmt::cli::Runner>> commands;
+  const auto add = [&](hpdsmt::cli::Runner (*factory)(CLI::App&)) {
+    const std::size_t before = app.get_subcommands({}).size();
+    hpdsmt::cli::Runner run = factory(app);
+    commands.emplace_back(app.get_subcommands({})[before], std::move(run));
+  };
+  add(&hpdsmt::cli::add_info_command);
+  add(&hpdsmt::cli::add_stats_command);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    for (auto& [sub, run] : commands) {
+      if (sub->parsed()) return run();
+    }
+  } catch (const hpdsmt::Error& e) {
+    std::cerr << "hpdsmt: error: " << e.what() << '\n';
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "hpdsmt: error: out of memory\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "hpdsmt: internal error: " << e.what() << '\n';
+    return 1;
+  }
+  return 2;
+}

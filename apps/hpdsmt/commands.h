@@ -1,0 +1,25 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The subcommands of the hpdsmt tool. Each registers its flags (mapping one-to-one onto a
+// library Options struct) and returns the callback that runs it; main() turns exceptions
+// into exit codes.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace hpdsmt::cli {
+
+using Runner = std::function<int()>;
+
+Runner add_info_command(CLI::App& app);
+Runner add_stats_command(CLI::App& app);
+
+/// Fields every --json report carries: tool version and the input's hash.
+nlohmann::json report_header(const std::string& command, const std::string& input_file);
+
+/// Prints JSON to stdout with a trailing newline.
+void print_json(const nlohmann::json& j);
+
+}  // namespace hpdsmt::cli

@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Localized restricted neighbourhoods (§3.3 of the paper) computed on the mesh itself.
+//
+// N_r(p) is the connected component of (open ball B(p, r)) ∩ |M| that contains p. Each
+// triangle meets the ball in a convex piece, and the pieces of two triangles sharing an edge
+// are connected through that edge exactly when the edge meets the open ball (a shared vertex
+// inside the ball puts every edge around it inside too). So N_r(p) is the union of the pieces
+// of the faces reached by a flood from face(p) across edges closer than r to p, and a surface
+// point q lies in N_r(p) iff its face was reached and |q - p| < r.
+//
+// The bottleneck variant answers, for every face g near p, the smallest radius at which the
+// inflating neighbourhood of p enters g: min over face paths of the max edge distance crossed.
+// The localized distance of q in g is then max(enter(g), |q - p|): the radius at which the
+// inflating neighbourhood first reaches q (used for grading, §6.3).
+#pragma once
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "hpdsmt/mesh/triangle_mesh.h"
+
+namespace hpdsmt {
+
+/// Distance from p to the segment [a, b].
+double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b);
+
+/// Reusable flood state for one mesh (not thread-safe: one per thread).
+class NeighborhoodQuery {
+ public:
+  explicit NeighborhoodQuery(const TriangleMesh& mesh);
+
+  /// Faces of N_r(center), center being a point of `start_face`; flood order, start first.
+  /// The reference stays valid until the next query.
+  const std::vector<std::uint32_t>& faces_within(const Vec3& center, std::uint32_t start_face, double radius);
+
+  /// For each face reached with entry radius < limit: (face, entry radius), start face with 0.
+  /// Sorted by entry radius, ties by face index.
+  const std::vector<std::pair<std::uint32_t, double>>& entry_radii(const Vec3& center, std::uint32_t start_face,
+                                                                    double limit);
+
+  [[nodiscard]] const TriangleMesh& mesh() const { return mesh_; }
+
+ private:
+  bool next_generation();
+
+  const TriangleMesh& mesh_;
+  std::vector<std::uint32_t> stamp_;
+  std::uint32_t generation_ = 0;
+  std::vector<std::uint32_t> faces_;
+  std::vector<std::uint32_t> stack_;
+  std::vector<double> best_;
+  std::vector<std::pair<std::uint32_t, double>> entries_;
+};
+
+}  // namespace hpdsmt

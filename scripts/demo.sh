@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# The main job on the bundled default mesh: install, build (Release), then run hpdsmt on it.
+# SPDX-License-Identifier: GPL-3.0-or-later
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+bash "$root/scripts/install-deps.sh"
+bash "$root/scripts/build.sh" "$root/build"
+hpdsmt="$root/build/bin/hpdsmt"
+mesh=${1:-$root/data/trefoil.off}
+out="$root/out"
+mkdir -p "$out"
+echo "== hpdsmt info $mesh"
+"$hpdsmt" info "$mesh"
+echo "== hpdsmt stats $mesh"
+"$hpdsmt" stats "$mesh"
+"$hpdsmt" stats "$mesh" --json > "$out/stats.json"
+echo "== wrote $out/stats.json"

@@ -1,0 +1,374 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hpdsmt/sampling/poisson_disk.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+#include <tuple>
+
+#include "hpdsmt/mesh/exceptions.h"
+#include "hpdsmt/sampling/local_feature_size.h"
+#include "hpdsmt/sampling/localized_neighborhood.h"
+#include "hpdsmt/util/random.h"
+
+namespace hpdsmt {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// A sub-triangle of a face, by the barycentric (u, v) of its corners.
+struct Fragment {
+  std::uint32_t face;
+  std::uint32_t depth;
+  std::array<double, 3> u;
+  std::array<double, 3> v;
+};
+
+struct FaceGeometry {
+  Vec3 a, ab, ac;
+  double area;
+};
+
+class LevelSampler {
+ public:
+  LevelSampler(const TriangleMesh& mesh, std::vector<Sample>& samples,
+               std::vector<std::vector<std::uint32_t>>& samples_in_face, const std::vector<FaceGeometry>& geometry,
+               const SamplingOptions& options)
+      : mesh_(mesh),
+        samples_(samples),
+        samples_in_face_(samples_in_face),
+        geometry_(geometry),
+        options_(options),
+        query_(mesh),
+        disks_(mesh.n_faces()) {}
+
+  SamplingLevel run(std::uint32_t level, double radius, std::uint32_t n_levels) {
+    const auto t0 = Clock::now();
+    SamplingLevel info;
+    info.level = level;
+    info.radius = radius;
+    radius_ = radius;
+    radius2_ = radius * radius;
+    Random rng(options_.seed, level);
+
+    for (auto& d : disks_) d.clear();
+    for (std::uint32_t s = 0; s < samples_.size(); ++s) register_disk(s);
+
+    std::vector<Fragment> fragments;
+    for (std::uint32_t f = 0; f < mesh_.n_faces(); ++f) {
+      Fragment frag{f, 0, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
+      if (!covered(frag)) fragments.push_back(frag);
+    }
+
+    const std::size_t before = samples_.size();
+    std::vector<double> cumulative;
+    std::vector<Fragment> next;
+    while (!fragments.empty()) {
+      // Dart throwing, area-weighted over the remaining fragments.
+      cumulative.resize(fragments.size());
+      double total = 0.0;
+      for (std::size_t i = 0; i < fragments.size(); ++i) {
+        total += fragment_area(fragments[i]);
+        cumulative[i] = total;
+      }
+      const std::size_t darts = fragments.size();
+      for (std::size_t k = 0; k < darts; ++k) {
+        const double pick = rng.uniform() * total;
+        const std::size_t i = std::min<std::size_t>(
+            static_cast<std::size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), pick) -
+                                     cumulative.begin()),
+            fragments.size() - 1);
+        const Fragment& frag = fragments[i];
+        double r1 = rng.uniform();
+        double r2 = rng.uniform();
+        if (r1 + r2 > 1.0) {
+          r1 = 1.0 - r1;
+          r2 = 1.0 - r2;
+        }
+        const double u = frag.u[0] + r1 * (frag.u[1] - frag.u[0]) + r2 * (frag.u[2] - frag.u[0]);
+        const double v = frag.v[0] + r1 * (frag.v[1] - frag.v[0]) + r2 * (frag.v[2] - frag.v[0]);
+        ++info.darts;
+        if (!try_insert(SurfacePoint{frag.face, u, v}, level, info)) ++info.rejected_darts;
+      }
+      // Void refinement: drop covered fragments, split the others.
+      next.clear();
+      for (const Fragment& frag : fragments) {
+        if (covered(frag)) continue;
+        if (static_cast<int>(frag.depth) >= options_.max_fragment_depth) {
+          ++info.unresolved_fragments;
+          continue;
+        }
+        const double mu[3] = {0.5 * (frag.u[0] + frag.u[1]), 0.5 * (frag.u[1] + frag.u[2]),
+                              0.5 * (frag.u[2] + frag.u[0])};
+        const double mv[3] = {0.5 * (frag.v[0] + frag.v[1]), 0.5 * (frag.v[1] + frag.v[2]),
+                              0.5 * (frag.v[2] + frag.v[0])};
+        const std::uint32_t d = frag.depth + 1;
+        const Fragment children[4] = {
+            {frag.face, d, {frag.u[0], mu[0], mu[2]}, {frag.v[0], mv[0], mv[2]}},
+            {frag.face, d, {mu[0], frag.u[1], mu[1]}, {mv[0], frag.v[1], mv[1]}},
+            {frag.face, d, {mu[2], mu[1], frag.u[2]}, {mv[2], mv[1], frag.v[2]}},
+            {frag.face, d, {mu[0], mu[1], mu[2]}, {mv[0], mv[1], mv[2]}},
+        };
+        for (const Fragment& c : children) {
+          if (!covered(c)) next.push_back(c);
+        }
+      }
+      fragments.swap(next);
+      report_progress(options_.progress, "sampling",
+                      (static_cast<double>(level - 1) + 0.5) / static_cast<double>(n_levels));
+    }
+    info.total = samples_.size();
+    info.added = samples_.size() - before;
+    info.seconds = seconds_since(t0);
+    return info;
+  }
+
+ private:
+  Vec3 point(std::uint32_t face, double u, double v) const {
+    const FaceGeometry& g = geometry_[face];
+    return g.a + g.ab * u + g.ac * v;
+  }
+
+  double fragment_area(const Fragment& f) const {
+    const double det = (f.u[1] - f.u[0]) * (f.v[2] - f.v[0]) - (f.u[2] - f.u[0]) * (f.v[1] - f.v[0]);
+    return std::abs(det) * geometry_[f.face].area;
+  }
+
+  void register_disk(std::uint32_t s) {
+    const Sample& smp = samples_[s];
+    for (std::uint32_t g : query_.faces_within(smp.position, smp.where.face, radius_)) disks_[g].push_back(s);
+  }
+
+  // True when one sample's open ball (whose neighbourhood reaches the face) holds the whole
+  // fragment: the ball and the fragment are convex, so the three corners suffice.
+  bool covered(const Fragment& f) const {
+    const Vec3 c0 = point(f.face, f.u[0], f.v[0]);
+    const Vec3 c1 = point(f.face, f.u[1], f.v[1]);
+    const Vec3 c2 = point(f.face, f.u[2], f.v[2]);
+    for (std::uint32_t s : disks_[f.face]) {
+      const Vec3& p = samples_[s].position;
+      if (squared_distance(p, c0) < radius2_ && squared_distance(p, c1) < radius2_ &&
+          squared_distance(p, c2) < radius2_) {
+        return true;
+      }
+    }
+    return false;
+  }
+
+  bool try_insert(const SurfacePoint& where, std::uint32_t level, SamplingLevel& info) {
+    const Vec3 q = point(where.face, where.u, where.v);
+    // q must lie in no existing sample's neighbourhood ...
+    for (std::uint32_t s : disks_[where.face]) {
+      if (squared_distance(samples_[s].position, q) < radius2_) return false;
+    }
+    // ... and its own neighbourhood must hold no sample.
+    const std::vector<std::uint32_t>& reach = query_.faces_within(q, where.face, radius_);
+    for (std::uint32_t g : reach) {
+      for (std::uint32_t s : samples_in_face_[g]) {
+        if (squared_distance(samples_[s].position, q) < radius2_) {
+          ++info.asymmetric_rejections;
+          return false;
+        }
+      }
+    }
+    const auto id = static_cast<std::uint32_t>(samples_.size());
+    Sample smp;
+    smp.where = where;
+    smp.position = q;
+    smp.level = level;
+    smp.radius = radius_;
+    samples_.push_back(smp);
+    samples_in_face_[where.face].push_back(id);
+    for (std::uint32_t g : reach) disks_[g].push_back(id);
+    return true;
+  }
+
+  const TriangleMesh& mesh_;
+  std::vector<Sample>& samples_;
+  std::vector<std::vector<std::uint32_t>>& samples_in_face_;
+  const std::vector<FaceGeometry>& geometry_;
+  const SamplingOptions& options_;
+  NeighborhoodQuery query_;
+  std::vector<std::vector<std::uint32_t>> disks_;
+  double radius_ = 0.0;
+  double radius2_ = 0.0;
+};
+
+// Orders the new samples [begin, end) of one level by the inflating-neighbourhood process
+// of §6.3 and sets their alpha. Returns the permutation (indices into samples) in graded
+// order and counts the samples no conflict removed (alpha set to the limit).
+std::vector<std::uint32_t> grade_level(const TriangleMesh& mesh, std::vector<Sample>& samples,
+                                       const std::vector<std::vector<std::uint32_t>>& samples_in_face,
+                                       std::uint32_t begin, std::uint32_t end, double limit,
+                                       std::size_t& ungraded) {
+  NeighborhoodQuery query(mesh);
+  struct Conflict {
+    double d;
+    std::uint32_t victim, keeper;
+  };
+  std::vector<Conflict> conflicts;
+  const auto is_new = [&](std::uint32_t s) { return s >= begin && s < end; };
+  for (std::uint32_t a = 0; a < end; ++a) {
+    const Sample& sa = samples[a];
+    for (const auto& [face, enter] : query.entry_radii(sa.position, sa.where.face, limit)) {
+      for (std::uint32_t b : samples_in_face[face]) {
+        if (b == a || b >= end) continue;
+        if (!is_new(a) && !is_new(b)) continue;
+        const double d = std::max(enter, distance(sa.position, samples[b].position));
+        if (!(d < limit)) continue;
+        // a's inflating neighbourhood reaches b at radius d: the reached new sample goes.
+        const std::uint32_t victim = is_new(b) ? b : a;
+        conflicts.push_back({d, victim, victim == b ? a : b});
+      }
+    }
+  }
+  std::sort(conflicts.begin(), conflicts.end(), [](const Conflict& x, const Conflict& y) {
+    return std::tie(x.d, x.victim, x.keeper) < std::tie(y.d, y.victim, y.keeper);
+  });
+  std::vector<char> removed(end - begin, 0);
+  std::vector<std::uint32_t> removal_order;
+  removal_order.reserve(end - begin);
+  for (const Conflict& c : conflicts) {
+    if (removed[c.victim - begin]) continue;
+    if (is_new(c.keeper) && removed[c.keeper - begin]) continue;
+    removed[c.victim - begin] = 1;
+    samples[c.victim].alpha = c.d;
+    removal_order.push_back(c.victim);
+  }
+  // Samples never reached (the last survivor of level 1, or a coverage gap) come first.
+  std::vector<std::uint32_t> order;
+  order.reserve(end - begin);
+  for (std::uint32_t s = begin; s < end; ++s) {
+    if (!removed[s - begin]) {
+      samples[s].alpha = limit;
+      order.push_back(s);
+      if (std::isfinite(limit)) ++ungraded;
+    }
+  }
+  // Graded insertion order is the reverse of the removal order.
+  order.insert(order.end(), removal_order.rbegin(), removal_order.rend());
+  return order;
+}
+
+}  // namespace
+
+double expected_sample_count(double area, double radius) {
+  // A maximal Poisson disk sampling of radius r packs disks of radius r/2 at a density of
+  // about 0.58 (Ebeida et al.), i.e. about 0.74 A / r^2 samples.
+  return 0.74 * area / (radius * radius);
+}
+
+SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions& options) {
+  if (!(options.ratio > 0.0 && options.ratio < 1.0)) throw InvalidArgument("ratio must be in (0, 1)");
+  if (mesh.n_faces() == 0) throw InvalidArgument("the mesh has no triangles");
+  for (Halfedge h : mesh.halfedges()) {
+    if (mesh.is_boundary(h)) {
+      std::ostringstream msg;
+      msg << "the mesh has a boundary (first boundary edge at vertex " << mesh.from_vertex(h).idx
+          << "); the HPDS-MT needs a closed surface";
+      throw TopologyError(msg.str());
+    }
+  }
+  SamplingResult result;
+  result.ratio = options.ratio;
+  const auto t_start = Clock::now();
+
+  std::vector<FaceGeometry> geometry(mesh.n_faces());
+  double area = 0.0;
+  for (Face f : mesh.faces()) {
+    const auto v = mesh.vertices(f);
+    FaceGeometry& g = geometry[f.idx];
+    g.a = mesh.position(v[0]);
+    g.ab = mesh.position(v[1]) - g.a;
+    g.ac = mesh.position(v[2]) - g.a;
+    g.area = 0.5 * norm(cross(g.ab, g.ac));
+    area += g.area;
+  }
+
+  double finest = options.finest_radius;
+  if (finest <= 0.0) {
+    const auto t0 = Clock::now();
+    report_progress(options.progress, "local feature size", 0.0);
+    const LfsEstimate lfs = estimate_local_feature_size(mesh);
+    result.lfs_min = lfs.min;
+    result.lfs_median = lfs.median;
+    result.seconds_lfs = seconds_since(t0);
+    finest = lfs.min;
+  }
+  if (!(finest > 0.0) || !std::isfinite(finest)) {
+    std::ostringstream msg;
+    msg << "the finest radius is " << finest << "; give a positive --finest-radius";
+    throw InvalidArgument(msg.str());
+  }
+  const double estimate = expected_sample_count(area, finest);
+  result.estimated_finest_samples = static_cast<std::size_t>(estimate);
+  const double budget = options.sample_budget * static_cast<double>(mesh.n_vertices());
+  if (estimate > budget && !options.force) {
+    std::ostringstream msg;
+    msg << "finest radius " << finest;
+    if (options.finest_radius <= 0.0) {
+      msg << " (the smallest local feature size found at the input vertices; median " << result.lfs_median << ")";
+    }
+    msg << " would need about " << static_cast<std::size_t>(estimate) << " samples, over the budget of "
+        << options.sample_budget << " x " << mesh.n_vertices() << " input vertices = "
+        << static_cast<std::size_t>(budget) << "; the smallest radius within budget is "
+        << std::sqrt(0.74 * area / budget) << ". Give a larger --finest-radius, or --force";
+    throw InvalidArgument(msg.str());
+  }
+  double coarsest = options.coarsest_radius;
+  if (coarsest <= 0.0) {
+    coarsest = std::sqrt(0.74 * area / static_cast<double>(std::max<std::size_t>(options.coarsest_samples, 1)));
+  }
+  coarsest = std::max(coarsest, finest);
+  const auto n_levels =
+      static_cast<std::uint32_t>(1 + std::llround(std::log(coarsest / finest) / std::log(1.0 / options.ratio)));
+  result.finest_radius = finest;
+  result.coarsest_radius = finest * std::pow(options.ratio, -static_cast<double>(n_levels - 1));
+
+  std::vector<Sample> samples;
+  std::vector<std::vector<std::uint32_t>> samples_in_face(mesh.n_faces());
+  std::vector<std::uint32_t> level_begin;
+  {
+    const auto t0 = Clock::now();
+    LevelSampler sampler(mesh, samples, samples_in_face, geometry, options);
+    for (std::uint32_t w = 1; w <= n_levels; ++w) {
+      const double r = finest * std::pow(options.ratio, -static_cast<double>(n_levels - w));
+      level_begin.push_back(static_cast<std::uint32_t>(samples.size()));
+      result.levels.push_back(sampler.run(w, r, n_levels));
+      report_progress(options.progress, "sampling", static_cast<double>(w) / n_levels);
+    }
+    level_begin.push_back(static_cast<std::uint32_t>(samples.size()));
+    result.seconds_sampling = seconds_since(t0);
+  }
+
+  {
+    const auto t0 = Clock::now();
+    std::vector<std::uint32_t> graded;
+    graded.reserve(samples.size());
+    for (std::uint32_t w = 1; w <= n_levels; ++w) {
+      const double limit = w == 1 ? std::numeric_limits<double>::infinity() : result.levels[w - 2].radius;
+      const std::uint32_t begin = level_begin[w - 1];
+      const std::uint32_t end = level_begin[w];
+      const std::vector<std::uint32_t> order =
+          grade_level(mesh, samples, samples_in_face, begin, end, limit, result.levels[w - 1].ungraded);
+      for (std::uint32_t s = begin; s < end; ++s) samples[s].beta = limit;
+      graded.insert(graded.end(), order.begin(), order.end());
+      report_progress(options.progress, "grading", static_cast<double>(w) / n_levels);
+    }
+    result.samples.reserve(samples.size());
+    for (std::uint32_t s : graded) result.samples.push_back(samples[s]);
+    result.seconds_grading = seconds_since(t0);
+  }
+  (void)t_start;
+  return result;
+}
+
+}  // namespace hpdsmt

@@ -1,0 +1,213 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The hpdsmt executable end to end: help, reports on real meshes, errors on broken files.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "test_paths.h"
+
+namespace {
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+RunResult run(const std::string& args) {
+  static int counter = 0;
+  const std::filesystem::path dir = std::filesystem::path(HPDSMT_TEST_TMP_DIR) / "cli_runs";
+  std::filesystem::create_directories(dir);
+  const std::string stem = (dir / ("run" + std::to_string(++counter))).string();
+  const std::string cmd =
+      std::string("\"") + HPDSMT_CLI_PATH + "\" " + args + " >\"" + stem + ".out\" 2>\"" + stem + ".err\"";
+  const int status = std::system(cmd.c_str());
+  RunResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = slurp(stem + ".out");
+  r.err = slurp(stem + ".err");
+  return r;
+}
+
+std::string quoted(const std::filesystem::path& p) { return "\"" + p.string() + "\""; }
+
+void write_text(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary);
+  out << text;
+}
+
+const std::filesystem::path default_mesh = std::filesystem::path(HPDSMT_SOURCE_DIR) / "data" / "trefoil.off";
+
+}  // namespace
+
+TEST(Cli, HelpForEveryCommand) {
+  for (const char* cmd : {"--help", "info --help", "stats --help"}) {
+    const RunResult r = run(cmd);
+    EXPECT_EQ(r.exit_code, 0) << cmd;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd << ": " << r.out;
+  }
+  const RunResult none = run("");
+  EXPECT_NE(none.exit_code, 0);
+  const RunResult bad = run("info --no-such-flag x");
+  EXPECT_EQ(bad.exit_code, 2);
+}
+
+TEST(Cli, InfoOnTheDefaultMesh) {
+  const RunResult r = run("info --json " + quoted(default_mesh));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  // The trefoil tube of scripts/make_trefoil.py: 160 x 12 grid of quads, genus 1.
+  EXPECT_EQ(j["vertices"], 1920);
+  EXPECT_EQ(j["triangles"], 3840);
+  EXPECT_EQ(j["genus"], 1);
+  EXPECT_EQ(j["euler_characteristic"], 0);
+  EXPECT_EQ(j["closed"], true);
+  EXPECT_EQ(j["manifold"], true);
+  EXPECT_EQ(j["components"], 1);
+  EXPECT_EQ(j["boundary_edges"], 0);
+  EXPECT_EQ(j["hpdsmt_input_ok"], true);
+  EXPECT_EQ(j["input_hash_fnv1a64"].get<std::string>().size(), 16u);
+
+  const RunResult text = run("info " + quoted(default_mesh));
+  ASSERT_EQ(text.exit_code, 0);
+  EXPECT_NE(text.out.find("genus                  1"), std::string::npos) << text.out;
+}
+
+// The known properties of every shared mesh, as listed in ../shared/data/README.md.
+struct KnownMesh {
+  const char* file;
+  long long vertices;
+  long long triangles;  // -1: do not check (polygonal file)
+  int genus;            // -1: open, no genus
+  bool closed;
+  long long boundary_edges;
+};
+
+class CliSharedMeshes : public ::testing::TestWithParam<KnownMesh> {};
+
+TEST_P(CliSharedMeshes, InfoMatchesTheDataReadme) {
+  const KnownMesh& k = GetParam();
+  HPDSMT_REQUIRE_DATA(path, k.file);
+  const RunResult r = run("info --json " + quoted(path));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["vertices"], k.vertices);
+  if (k.triangles >= 0) EXPECT_EQ(j["triangles"], k.triangles);
+  EXPECT_EQ(j["closed"], k.closed);
+  EXPECT_EQ(j["boundary_edges"], k.boundary_edges);
+  EXPECT_EQ(j["components"], 1);
+  EXPECT_EQ(j["manifold"], true);
+  if (k.genus >= 0) {
+    EXPECT_EQ(j["genus"], k.genus);
+    EXPECT_EQ(j["euler_characteristic"], 2 - 2 * k.genus);
+    EXPECT_EQ(j["hpdsmt_input_ok"], true);
+  } else {
+    EXPECT_TRUE(j["genus"].is_null());
+    EXPECT_EQ(j["hpdsmt_input_ok"], false);
+    EXPECT_FALSE(j["contract_violations"].empty());
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(DataReadme, CliSharedMeshes,
+                         ::testing::Values(KnownMesh{"bunny00.off", 37706, 75408, 0, true, 0},
+                                           KnownMesh{"kitten.off", 2500, 5000, 1, true, 0},
+                                           KnownMesh{"fertility.off", 4494, 9000, 4, true, 0},
+                                           KnownMesh{"fertility-dual-polygons.off", 3730, -1, 4, true, 0},
+                                           KnownMesh{"ChineseDragon-10kv.off", 10000, 19994, -1, false, 6},
+                                           KnownMesh{"elephant.off", 2775, 5558, 3, true, 0},
+                                           KnownMesh{"armadillo.off", 26002, 52000, 0, true, 0},
+                                           KnownMesh{"spot.obj", 2930, 5856, 0, true, 0},
+                                           KnownMesh{"igea.ply", 134345, 268686, 0, true, 0}),
+                         [](const auto& info) {
+                           std::string n = info.param.file;
+                           for (char& c : n) {
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           }
+                           return n;
+                         });
+
+TEST(Cli, FertilityDualIsTriangulatedPolygons) {
+  HPDSMT_REQUIRE_DATA(path, "fertility-dual-polygons.off");
+  const RunResult r = run("info --json " + quoted(path));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["polygons"], 2048);
+  EXPECT_EQ(j["polygons_triangulated"], 2048);
+  EXPECT_EQ(j["format"], "off-binary");
+  // Euler: V - E + F is invariant under triangulating polygons, so genus 4 gives -6.
+  EXPECT_EQ(j["euler_characteristic"], -6);
+}
+
+TEST(Cli, StatsOnTheDefaultMesh) {
+  const RunResult r = run("stats --json " + quoted(default_mesh) + " --reference " + quoted(default_mesh));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["triangles"], 3840);
+  for (const char* key : {"min_angle", "max_angle", "aspect_ratio", "valence"}) {
+    ASSERT_TRUE(j.contains(key)) << key;
+    for (const char* f : {"min", "max", "mean", "sd"}) ASSERT_TRUE(j[key].contains(f)) << key << '.' << f;
+    EXPECT_LE(j[key]["min"].get<double>(), j[key]["mean"].get<double>());
+    EXPECT_LE(j[key]["mean"].get<double>(), j[key]["max"].get<double>());
+  }
+  // A quad grid split into triangles: every vertex has valence 6.
+  EXPECT_EQ(j["valence"]["min"], 6);
+  EXPECT_EQ(j["valence"]["max"], 6);
+  EXPECT_GT(j["min_angle"]["min"].get<double>(), 0.0);
+  EXPECT_LE(j["min_angle"]["max"].get<double>(), 60.0 + 1e-9);
+  EXPECT_GE(j["max_angle"]["min"].get<double>(), 60.0 - 1e-9);
+  // A mesh against itself: zero distance up to rounding.
+  EXPECT_LT(j["hausdorff"]["max"].get<double>(), 1e-9);
+  EXPECT_NEAR(j["bounds"]["min_angle"].get<double>(), 28.36, 0.01);
+  EXPECT_NEAR(j["bounds"]["max_angle"].get<double>(), 123.28, 0.01);
+}
+
+TEST(Cli, BrokenFilesGiveCleanErrors) {
+  const auto dir = hpdsmt::test::scratch_dir("cli_broken");
+  const auto missing = dir / "missing.off";
+  RunResult r = run("info " + quoted(missing));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("missing.off"), std::string::npos) << r.err;
+
+  const auto truncated = dir / "truncated.off";
+  write_text(truncated, "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n");
+  r = run("info --json " + quoted(truncated));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_NE(r.err.find("truncated.off"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.rfind("hpdsmt: error: ", 0), 0u) << r.err;
+
+  const auto nan = dir / "nan.off";
+  write_text(nan, "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n");
+  r = run("stats " + quoted(nan));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("nan.off"), std::string::npos) << r.err;
+
+  const auto garbage = dir / "garbage.ply";
+  write_text(garbage, std::string("\x7f\x45\x4c\x46\x02\x01\x01\x00garbage", 15));
+  r = run("info " + quoted(garbage));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("garbage.ply"), std::string::npos) << r.err;
+}
+
+TEST(Cli, NonManifoldMeshIsReportedNotRefused) {
+  const auto dir = hpdsmt::test::scratch_dir("cli_bowtie");
+  const auto bowtie = dir / "bowtie.off";
+  write_text(bowtie, "OFF\n5 2 0\n0 0 0\n1 0 0\n1 1 0\n-1 0 0\n-1 -1 0\n3 0 1 2\n3 0 3 4\n");
+  const RunResult r = run("info --json " + quoted(bowtie));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["non_manifold_vertices"], 1);
+  EXPECT_EQ(j["manifold"], false);
+  EXPECT_EQ(j["closed"], false);
+  EXPECT_EQ(j["boundary_edges"], 6);
+  EXPECT_EQ(j["hpdsmt_input_ok"], false);
+}
