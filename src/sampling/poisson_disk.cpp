@@ -57,6 +57,7 @@ class LevelSampler {
     info.radius = radius;
     radius_ = radius;
     radius2_ = radius * radius;
+    blocked_cover_ = 0.0;
     Random rng(options_.seed, level);
 
     for (auto& d : disks_) d.clear();
@@ -106,6 +107,10 @@ class LevelSampler {
           ++info.unresolved_fragments;
           continue;
         }
+        if (frag.depth >= 2 && blocked(frag, info)) {
+          ++info.blocked_fragments;
+          continue;
+        }
         const double mu[3] = {0.5 * (frag.u[0] + frag.u[1]), 0.5 * (frag.u[1] + frag.u[2]),
                               0.5 * (frag.u[2] + frag.u[0])};
         const double mv[3] = {0.5 * (frag.v[0] + frag.v[1]), 0.5 * (frag.v[1] + frag.v[2]),
@@ -125,6 +130,7 @@ class LevelSampler {
       report_progress(options_.progress, "sampling",
                       (static_cast<double>(level - 1) + 0.5) / static_cast<double>(n_levels));
     }
+    info.covering_radius = std::max(radius, blocked_cover_);
     info.total = samples_.size();
     info.added = samples_.size() - before;
     info.seconds = seconds_since(t0);
@@ -161,6 +167,61 @@ class LevelSampler {
       }
     }
     return false;
+  }
+
+  bool in_some_disk(std::uint32_t face, const Vec3& x) const {
+    for (std::uint32_t s : disks_[face]) {
+      if (squared_distance(samples_[s].position, x) < radius2_) return true;
+    }
+    return false;
+  }
+
+  // A sample inside N_r(x), or invalid when x could take a sample.
+  std::uint32_t blocking_sample(std::uint32_t face, const Vec3& x) {
+    for (std::uint32_t g : query_.faces_within(x, face, radius_)) {
+      for (std::uint32_t s : samples_in_face_[g]) {
+        if (squared_distance(samples_[s].position, x) < radius2_) return s;
+      }
+    }
+    return Vertex::invalid_index;
+  }
+
+  // When the radius exceeds the local feature size, N_r is not symmetric: a point x may lie
+  // in no sample's neighbourhood while its own neighbourhood holds a sample t (two sides of
+  // a thin part near its rim). No sample can ever go there, so such a region stays out of
+  // N_r of the level; it is covered by N_d(t) with d the localized distance from t to x.
+  // A fragment whose corners and centre all conflict, at least one this way, is dropped and
+  // the level's covering radius grows to the largest such d (reported; it is the beta that
+  // the next level's graded prefixes get).
+  bool blocked(const Fragment& f, SamplingLevel& info) {
+    const double cu = (f.u[0] + f.u[1] + f.u[2]) / 3.0;
+    const double cv = (f.v[0] + f.v[1] + f.v[2]) / 3.0;
+    const std::array<std::pair<double, double>, 4> probes = {
+        {{f.u[0], f.v[0]}, {f.u[1], f.v[1]}, {f.u[2], f.v[2]}, {cu, cv}}};
+    std::array<std::pair<std::uint32_t, Vec3>, 4> pending;
+    std::size_t n_pending = 0;
+    for (const auto& [u, v] : probes) {
+      const Vec3 x = point(f.face, u, v);
+      if (in_some_disk(f.face, x)) continue;
+      const std::uint32_t t = blocking_sample(f.face, x);
+      if (t == Vertex::invalid_index) return false;
+      pending[n_pending++] = {t, x};
+    }
+    if (n_pending == 0) return false;
+    for (std::size_t i = 0; i < n_pending; ++i) {
+      const auto& [t, x] = pending[i];
+      const Sample& s = samples_[t];
+      double d = 4.0 * radius_;
+      for (const auto& [g, enter] : query_.entry_radii(s.position, s.where.face, 4.0 * radius_)) {
+        if (g == f.face) {
+          d = std::max(enter, distance(s.position, x));
+          break;
+        }
+      }
+      blocked_cover_ = std::max(blocked_cover_, d);
+    }
+    ++info.asymmetric_rejections;
+    return true;
   }
 
   bool try_insert(const SurfacePoint& where, std::uint32_t level, SamplingLevel& info) {
@@ -200,6 +261,7 @@ class LevelSampler {
   std::vector<std::vector<std::uint32_t>> disks_;
   double radius_ = 0.0;
   double radius2_ = 0.0;
+  double blocked_cover_ = 0.0;
 };
 
 // Orders the new samples [begin, end) of one level by the inflating-neighbourhood process
@@ -354,7 +416,8 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
     std::vector<std::uint32_t> graded;
     graded.reserve(samples.size());
     for (std::uint32_t w = 1; w <= n_levels; ++w) {
-      const double limit = w == 1 ? std::numeric_limits<double>::infinity() : result.levels[w - 2].radius;
+      const double limit =
+          w == 1 ? std::numeric_limits<double>::infinity() : result.levels[w - 2].covering_radius;
       const std::uint32_t begin = level_begin[w - 1];
       const std::uint32_t end = level_begin[w];
       const std::vector<std::uint32_t> order =

@@ -49,7 +49,7 @@ struct Sample {
   std::uint32_t level = 0;  ///< 1 = coarsest
   double radius = 0.0;      ///< r of its level
   double alpha = 0.0;       ///< conflict radius of the graded prefix ending with this sample
-  double beta = 0.0;        ///< covering radius of that prefix (r_{level-1}; +inf on level 1)
+  double beta = 0.0;        ///< covering radius of that prefix (of level-1; +inf on level 1)
 };
 
 struct SamplingLevel {
@@ -59,9 +59,13 @@ struct SamplingLevel {
   std::size_t added = 0;  ///< new samples of this level
   std::size_t darts = 0;
   std::size_t rejected_darts = 0;
-  std::size_t asymmetric_rejections = 0;  ///< darts uncovered but whose neighbourhood held a sample
+  std::size_t asymmetric_rejections = 0;  ///< uncovered points whose own neighbourhood held a sample
+  std::size_t blocked_fragments = 0;      ///< fragments no sample can take (see covering_radius)
   std::size_t unresolved_fragments = 0;   ///< fragments left at the depth limit (coverage not certified)
   std::size_t ungraded = 0;               ///< new samples no old sample reached within r_{w-1}
+  /// Certified covering radius of P_w: r_w, or more where the radius exceeds the local
+  /// feature size and some points can lie in no N_{r_w} (measured at fragment corners).
+  double covering_radius = 0.0;
   double seconds = 0.0;
 };
 

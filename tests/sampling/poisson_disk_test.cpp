@@ -1,0 +1,215 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Property tests of the hierarchical localized restricted Poisson disk sampling.
+#include "hpdsmt/sampling/poisson_disk.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "hpdsmt/mesh/exceptions.h"
+#include "hpdsmt/mesh/procedural.h"
+#include "hpdsmt/sampling/localized_neighborhood.h"
+#include "hpdsmt/sampling/sample_checks.h"
+
+using namespace hpdsmt;
+
+namespace {
+
+std::vector<SurfacePoint> where_of(const std::vector<Sample>& samples, std::size_t count) {
+  std::vector<SurfacePoint> out;
+  for (std::size_t i = 0; i < count; ++i) out.push_back(samples[i].where);
+  return out;
+}
+
+// Checks nesting, radii, P1 and P2 per level and per graded prefix.
+void check_hierarchy(const TriangleMesh& mesh, const SamplingResult& r, std::size_t test_points,
+                     std::size_t prefixes_per_level) {
+  ASSERT_FALSE(r.samples.empty());
+  ASSERT_FALSE(r.levels.empty());
+  const auto dense = dense_test_points(mesh, test_points, 99);
+  const double c = r.ratio;
+  // Radii form the geometric progression r_w = r_1 c^(w-1) and levels are graded coarse to fine.
+  for (std::size_t w = 0; w < r.levels.size(); ++w) {
+    EXPECT_EQ(r.levels[w].level, w + 1);
+    EXPECT_NEAR(r.levels[w].radius, r.coarsest_radius * std::pow(c, static_cast<double>(w)),
+                1e-9 * r.coarsest_radius);
+    EXPECT_EQ(r.levels[w].unresolved_fragments, 0u) << "level " << w + 1;
+  }
+  EXPECT_NEAR(r.levels.back().radius, r.finest_radius, 1e-12 * r.finest_radius);
+  std::size_t end = 0;
+  for (std::size_t w = 0; w < r.levels.size(); ++w) {
+    const std::size_t begin = end;
+    while (end < r.samples.size() && r.samples[end].level == w + 1) ++end;
+    ASSERT_EQ(end, r.levels[w].total) << "samples of level " << w + 1 << " are not contiguous";
+    const double rw = r.levels[w].radius;
+    // Whole level: LR-PDS with alpha = beta = r_w.
+    const auto level_points = where_of(r.samples, end);
+    EXPECT_EQ(check_conflict_free(mesh, level_points, rw).violations, 0u) << "P2 fails on level " << w + 1;
+    // P1 at the certified covering radius: r_w unless the radius exceeds the feature size.
+    EXPECT_GE(r.levels[w].covering_radius, rw);
+    const CoverageCheck cover = check_coverage(mesh, level_points, r.levels[w].covering_radius, dense);
+    EXPECT_EQ(cover.uncovered, 0u) << "P1 fails on level " << w + 1;
+    // Graded prefixes inside the level: alpha >= r_w, non-increasing, beta = r_{w-1}.
+    for (std::size_t i = begin; i < end; ++i) {
+      EXPECT_GE(r.samples[i].alpha, rw * (1 - 1e-12));
+      EXPECT_DOUBLE_EQ(r.samples[i].radius, rw);
+      if (i > begin) EXPECT_LE(r.samples[i].alpha, r.samples[i - 1].alpha);
+      if (w > 0) EXPECT_DOUBLE_EQ(r.samples[i].beta, r.levels[w - 1].covering_radius);
+    }
+    if (w == 0 || end == begin) continue;
+    const double beta = r.levels[w - 1].covering_radius;
+    for (std::size_t k = 1; k <= prefixes_per_level; ++k) {
+      const std::size_t last = begin + (end - begin - 1) * k / prefixes_per_level;
+      const auto prefix = where_of(r.samples, last + 1);
+      EXPECT_EQ(check_conflict_free(mesh, prefix, r.samples[last].alpha).violations, 0u)
+          << "graded prefix ending at " << last << " of level " << w + 1;
+      EXPECT_EQ(check_coverage(mesh, prefix, beta, dense).uncovered, 0u);
+    }
+  }
+  EXPECT_EQ(end, r.samples.size());
+}
+
+}  // namespace
+
+TEST(LocalizedNeighborhood, OnASphereItIsTheEuclideanCap) {
+  // B_r(p) ∩ sphere is a connected cap, so N_r(p) must equal it.
+  const TriangleMesh mesh = TriangleMesh::from_soup(icosphere(4));
+  NeighborhoodQuery query(mesh);
+  const auto pts = dense_test_points(mesh, 3000, 5);
+  std::vector<std::vector<std::uint32_t>> by_face(mesh.n_faces());
+  for (std::uint32_t i = 0; i < pts.size(); ++i) by_face[pts[i].face].push_back(i);
+  for (const double r : {0.05, 0.3, 1.0, 1.9}) {
+    for (std::uint32_t k = 0; k < 20; ++k) {
+      const SurfacePoint p = pts[k * 97];
+      const Vec3 c = position(mesh, p);
+      std::vector<char> reached(mesh.n_faces(), 0);
+      for (std::uint32_t f : query.faces_within(c, p.face, r)) reached[f] = 1;
+      for (std::uint32_t i = 0; i < pts.size(); ++i) {
+        const bool euclid = distance(position(mesh, pts[i]), c) < r;
+        const bool local = euclid && reached[pts[i].face];
+        ASSERT_EQ(euclid, local) << "r " << r << " point " << i;
+      }
+    }
+  }
+}
+
+TEST(LocalizedNeighborhood, ThinWallSeparatesTheTwoSides) {
+  // A 1 x 1 x 0.04 plate: from the middle of the top face, a ball of radius 0.1 reaches the
+  // bottom face in space but not through the surface.
+  const TriangleMesh mesh = TriangleMesh::from_soup(box({1.0, 1.0, 0.04}, 0.05));
+  NeighborhoodQuery query(mesh);
+  std::uint32_t top = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (Face f : mesh.faces()) {
+    const Vec3 c = face_centroid(mesh, f);
+    const double d = std::abs(c.x - 0.5) + std::abs(c.y - 0.5) + std::abs(c.z - 0.04);
+    if (d < best) {
+      best = d;
+      top = f.idx;
+    }
+  }
+  const Vec3 p = face_centroid(mesh, Face(top));
+  ASSERT_NEAR(p.z, 0.04, 1e-12);
+  std::size_t euclidean_bottom = 0;
+  for (Face f : mesh.faces()) {
+    if (face_centroid(mesh, f).z < 1e-12 && distance(face_centroid(mesh, f), p) < 0.1) ++euclidean_bottom;
+  }
+  EXPECT_GT(euclidean_bottom, 0u);
+  for (std::uint32_t f : query.faces_within(p, top, 0.1)) {
+    EXPECT_GT(face_centroid(mesh, Face(f)).z, 1e-12) << "the flood crossed to the bottom side";
+  }
+  // The entry radius of a bottom face is at least the distance around the rim.
+  for (const auto& [f, enter] : query.entry_radii(p, top, 2.0)) {
+    if (face_centroid(mesh, Face(f)).z < 1e-12) EXPECT_GT(enter, 0.45);
+  }
+}
+
+TEST(PoissonDisk, SphereHierarchyHasAllProperties) {
+  const TriangleMesh mesh = TriangleMesh::from_soup(icosphere(3));
+  SamplingOptions opt;
+  opt.finest_radius = 0.25;
+  opt.coarsest_samples = 6;
+  opt.ratio = 0.9;
+  opt.seed = 3;
+  const SamplingResult r = sample_hierarchy(mesh, opt);
+  EXPECT_GE(r.levels.size(), 5u);
+  check_hierarchy(mesh, r, 20000, 3);
+}
+
+TEST(PoissonDisk, TorusHierarchyHasAllProperties) {
+  const TriangleMesh mesh = TriangleMesh::from_soup(torus(2.0, 0.7, 48, 24));
+  SamplingOptions opt;
+  opt.finest_radius = 0.3;
+  opt.ratio = 0.95;
+  opt.seed = 11;
+  const SamplingResult r = sample_hierarchy(mesh, opt);
+  check_hierarchy(mesh, r, 20000, 2);
+}
+
+TEST(PoissonDisk, ThinPlateUsesLocalizedNeighbourhoods) {
+  // Radius 0.1 over a plate 0.04 thick: a Euclidean Poisson disk sampler could never put two
+  // samples facing each other across the wall; the localized one must.
+  const TriangleMesh mesh = TriangleMesh::from_soup(box({1.0, 1.0, 0.04}, 0.05));
+  SamplingOptions opt;
+  opt.finest_radius = 0.1;
+  opt.coarsest_radius = 0.1;
+  opt.seed = 2;
+  const SamplingResult r = sample_hierarchy(mesh, opt);
+  ASSERT_EQ(r.levels.size(), 1u);
+  const auto pts = where_of(r.samples, r.samples.size());
+  const ConflictCheck conflicts = check_conflict_free(mesh, pts, 0.1);
+  EXPECT_EQ(conflicts.violations, 0u);
+  EXPECT_GT(conflicts.euclidean_closer, 10u);
+  // Near the rim no sample can take some points (their own neighbourhood wraps round the
+  // rim onto a sample); they are covered at the certified radius, a little above r.
+  const double cover = r.levels[0].covering_radius;
+  EXPECT_LT(cover, 0.15);
+  EXPECT_EQ(check_coverage(mesh, pts, cover, dense_test_points(mesh, 20000, 1)).uncovered, 0u);
+}
+
+TEST(PoissonDisk, SmoothShapesNeedNoLargerCoveringRadius) {
+  // On a sphere neighbourhoods are symmetric: every level covers at exactly r_w.
+  const TriangleMesh mesh = TriangleMesh::from_soup(icosphere(3));
+  SamplingOptions opt;
+  opt.finest_radius = 0.2;
+  const SamplingResult r = sample_hierarchy(mesh, opt);
+  for (const SamplingLevel& l : r.levels) {
+    EXPECT_EQ(l.covering_radius, l.radius) << "level " << l.level;
+    EXPECT_EQ(l.blocked_fragments, 0u);
+  }
+}
+
+TEST(PoissonDisk, DeterministicForASeed) {
+  const TriangleMesh mesh = TriangleMesh::from_soup(icosphere(2));
+  SamplingOptions opt;
+  opt.finest_radius = 0.3;
+  opt.seed = 5;
+  const SamplingResult a = sample_hierarchy(mesh, opt);
+  const SamplingResult b = sample_hierarchy(mesh, opt);
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  for (std::size_t i = 0; i < a.samples.size(); ++i) {
+    EXPECT_EQ(a.samples[i].position, b.samples[i].position);
+    EXPECT_EQ(a.samples[i].alpha, b.samples[i].alpha);
+  }
+  opt.seed = 6;
+  const SamplingResult c = sample_hierarchy(mesh, opt);
+  EXPECT_FALSE(c.samples.size() == a.samples.size() && c.samples.back().position == a.samples.back().position);
+}
+
+TEST(PoissonDisk, RefusesARadiusOverBudgetAndOpenMeshes) {
+  const TriangleMesh mesh = TriangleMesh::from_soup(icosphere(1));
+  SamplingOptions opt;
+  opt.finest_radius = 1e-4;
+  EXPECT_THROW((void)sample_hierarchy(mesh, opt), InvalidArgument);
+  try {
+    (void)sample_hierarchy(mesh, opt);
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("--finest-radius"), std::string::npos) << e.what();
+  }
+  TriangleSoup open = icosphere(1);
+  open.triangles.pop_back();
+  const TriangleMesh open_mesh = TriangleMesh::from_soup(open);
+  opt.finest_radius = 0.3;
+  EXPECT_THROW((void)sample_hierarchy(open_mesh, opt), TopologyError);
+}
