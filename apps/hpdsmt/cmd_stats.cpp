@@ -71,9 +71,9 @@ int run_stats(const StatsArgs& args) {
                    {"max_angle", max_angle_bound_degrees(args.ratio)},
                    {"paper_quoted_aspect_ratio", paper_quoted_aspect_ratio(args.ratio)},
                    {"violations",
-                    {{"aspect_ratio", violations.aspect_ratio},
-                     {"min_angle", violations.min_angle},
-                     {"max_angle", violations.max_angle}}}};
+                    {{"aspect_ratio", violations.above_aspect_ratio_bound},
+                     {"min_angle", violations.below_min_angle_bound},
+                     {"max_angle", violations.above_max_angle_bound}}}};
     if (h) {
       const double d = h->reference_diagonal;
       j["reference"] = args.reference;
@@ -105,8 +105,8 @@ int run_stats(const StatsArgs& args) {
   std::printf("bounds (c = %.3g)  aspect <= %.4f, angles in [%.2f, %.2f] deg; violations: %zu aspect, %zu min "
               "angle, %zu max angle\n",
               args.ratio, aspect_ratio_bound(args.ratio), min_angle_bound_degrees(args.ratio),
-              max_angle_bound_degrees(args.ratio), violations.aspect_ratio, violations.min_angle,
-              violations.max_angle);
+              max_angle_bound_degrees(args.ratio), violations.above_aspect_ratio_bound, violations.below_min_angle_bound,
+              violations.above_max_angle_bound);
   if (h) {
     const double d = h->reference_diagonal;
     std::printf("reference          %s (diagonal %g)\n", args.reference.c_str(), d);

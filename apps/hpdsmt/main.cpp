@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   };
   add(&hpdsmt::cli::add_info_command);
   add(&hpdsmt::cli::add_stats_command);
+  add(&hpdsmt::cli::add_sample_command);
 
   try {
     app.parse(argc, argv);

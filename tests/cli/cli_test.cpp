@@ -101,7 +101,9 @@ TEST_P(CliSharedMeshes, InfoMatchesTheDataReadme) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["vertices"], k.vertices);
-  if (k.triangles >= 0) EXPECT_EQ(j["triangles"], k.triangles);
+  if (k.triangles >= 0) {
+    EXPECT_EQ(j["triangles"], k.triangles);
+  }
   EXPECT_EQ(j["closed"], k.closed);
   EXPECT_EQ(j["boundary_edges"], k.boundary_edges);
   EXPECT_EQ(j["components"], 1);
@@ -127,8 +129,8 @@ INSTANTIATE_TEST_SUITE_P(DataReadme, CliSharedMeshes,
                                            KnownMesh{"armadillo.off", 26002, 52000, 0, true, 0},
                                            KnownMesh{"spot.obj", 2930, 5856, 0, true, 0},
                                            KnownMesh{"igea.ply", 134345, 268686, 0, true, 0}),
-                         [](const auto& info) {
-                           std::string n = info.param.file;
+                         [](const auto& param_info) {
+                           std::string n = param_info.param.file;
                            for (char& c : n) {
                              if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                            }
@@ -140,8 +142,11 @@ TEST(Cli, FertilityDualIsTriangulatedPolygons) {
   const RunResult r = run("info --json " + quoted(path));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
+  // The file holds 2048 polygons: 7 triangles, 187 quads and the rest of 5 to 9 sides
+  // (counted from its bytes), 7472 triangles once triangulated (sum of n - 2).
   EXPECT_EQ(j["polygons"], 2048);
-  EXPECT_EQ(j["polygons_triangulated"], 2048);
+  EXPECT_EQ(j["polygons_triangulated"], 2048 - 7);
+  EXPECT_EQ(j["triangles"], 7472);
   EXPECT_EQ(j["format"], "off-binary");
   // Euler: V - E + F is invariant under triangulating polygons, so genus 4 gives -6.
   EXPECT_EQ(j["euler_characteristic"], -6);

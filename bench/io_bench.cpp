@@ -1,0 +1,62 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Mesh reading and writing speed on the shared meshes (data folder: HPDSMT_DATA_DIR).
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <string>
+
+#include "hpdsmt/io/mesh_io.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path data_file(const char* name) {
+  return fs::path(HPDSMT_DATA_DIR) / name;
+}
+
+void read_bench(benchmark::State& state, const char* name) {
+  const fs::path file = data_file(name);
+  if (!fs::exists(file)) {
+    state.SkipWithError((std::string("test data missing: ") + file.string()).c_str());
+    return;
+  }
+  std::size_t triangles = 0;
+  for (auto _ : state) {
+    hpdsmt::TriangleSoup mesh = hpdsmt::read_mesh(file);
+    triangles = mesh.triangles.size();
+    benchmark::DoNotOptimize(mesh.triangles.data());
+  }
+  state.counters["triangles"] = static_cast<double>(triangles);
+  state.counters["triangles/s"] = benchmark::Counter(
+      static_cast<double>(triangles) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.SetBytesProcessed(static_cast<std::int64_t>(fs::file_size(file)) * state.iterations());
+}
+
+void write_bench(benchmark::State& state, const char* extension) {
+  const fs::path file = data_file("bunny00.off");
+  if (!fs::exists(file)) {
+    state.SkipWithError((std::string("test data missing: ") + file.string()).c_str());
+    return;
+  }
+  const hpdsmt::TriangleSoup mesh = hpdsmt::read_mesh(file);
+  const fs::path out = fs::temp_directory_path() / (std::string("hpdsmt_io_bench.") + extension);
+  for (auto _ : state) hpdsmt::write_mesh(mesh, out);
+  state.counters["triangles/s"] =
+      benchmark::Counter(static_cast<double>(mesh.triangles.size()) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate);
+  std::error_code ec;
+  fs::remove(out, ec);
+}
+
+BENCHMARK_CAPTURE(read_bench, igea_ply, "igea.ply")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(read_bench, bunny00_off, "bunny00.off")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(read_bench, fertility_dual_polygons_off, "fertility-dual-polygons.off")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(read_bench, spot_obj, "spot.obj")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(write_bench, bunny00_ply, "ply")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(write_bench, bunny00_off, "off")->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
