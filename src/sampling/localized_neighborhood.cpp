@@ -61,17 +61,20 @@ const std::vector<std::pair<std::uint32_t, double>>& NeighborhoodQuery::entry_ra
                                                                                     double limit) {
   next_generation();
   entries_.clear();
-  using Item = std::pair<double, std::uint32_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+  std::vector<HeapItem>& heap = heap_;
+  heap.clear();
+  const auto push = [&heap](double d, std::uint32_t f) {
+    heap.emplace_back(d, f);
+    std::push_heap(heap.begin(), heap.end(), std::greater<>());
+  };
   // stamp_ == generation_: tentative value in best_; finished faces are marked in entries_.
   stamp_[start_face] = generation_;
   best_[start_face] = 0.0;
-  heap.emplace(0.0, start_face);
-  std::vector<std::uint32_t>& done = stack_;  // reuse as a finished list
-  done.clear();
+  push(0.0, start_face);
   while (!heap.empty()) {
-    const auto [d, f] = heap.top();
-    heap.pop();
+    std::pop_heap(heap.begin(), heap.end(), std::greater<>());
+    const auto [d, f] = heap.back();
+    heap.pop_back();
     if (d > best_[f]) continue;
     if (best_[f] < 0.0) continue;  // already finished
     entries_.emplace_back(f, d);
@@ -89,16 +92,14 @@ const std::vector<std::pair<std::uint32_t, double>>& NeighborhoodQuery::entry_ra
           if (enter < limit && (!seen || enter < best_[g.idx])) {
             stamp_[g.idx] = generation_;
             best_[g.idx] = enter;
-            heap.emplace(enter, g.idx);
+            push(enter, g.idx);
           }
         }
       }
       h = mesh_.next(h);
     } while (h != h0);
   }
-  std::sort(entries_.begin(), entries_.end(), [](const auto& x, const auto& y) {
-    return x.second != y.second ? x.second < y.second : x.first < y.first;
-  });
+  // Faces are finished in (entry radius, face index) order: already sorted.
   return entries_;
 }
 

@@ -13,6 +13,7 @@
 #include "hpdsmt/sampling/local_feature_size.h"
 #include "hpdsmt/sampling/localized_neighborhood.h"
 #include "hpdsmt/util/random.h"
+#include "sampling/point_grid.h"
 
 namespace hpdsmt {
 
@@ -76,11 +77,19 @@ class LevelSampler {
       // Dart throwing, area-weighted over the remaining fragments.
       cumulative.resize(fragments.size());
       double total = 0.0;
+      // Darts go only into fragments small against r: the voids of a level are thin rings
+      // (about (1 - c) r wide) around the previous level's disks, so a dart in a large
+      // fragment nearly always lands on covered ground; large fragments are split first.
+      const double small2 = 0.0625 * radius2_;
+      std::size_t dart_fragments = 0;
       for (std::size_t i = 0; i < fragments.size(); ++i) {
-        total += fragment_area(fragments[i]);
+        if (fragment_longest_edge2(fragments[i]) <= small2) {
+          total += fragment_area(fragments[i]);
+          ++dart_fragments;
+        }
         cumulative[i] = total;
       }
-      const std::size_t darts = fragments.size();
+      const std::size_t darts = total > 0.0 ? dart_fragments : 0;
       for (std::size_t k = 0; k < darts; ++k) {
         const double pick = rng.uniform() * total;
         const std::size_t i = std::min<std::size_t>(
@@ -141,6 +150,13 @@ class LevelSampler {
   Vec3 point(std::uint32_t face, double u, double v) const {
     const FaceGeometry& g = geometry_[face];
     return g.a + g.ab * u + g.ac * v;
+  }
+
+  double fragment_longest_edge2(const Fragment& f) const {
+    const Vec3 c0 = point(f.face, f.u[0], f.v[0]);
+    const Vec3 c1 = point(f.face, f.u[1], f.v[1]);
+    const Vec3 c2 = point(f.face, f.u[2], f.v[2]);
+    return std::max({squared_distance(c0, c1), squared_distance(c1, c2), squared_distance(c2, c0)});
   }
 
   double fragment_area(const Fragment& f) const {
@@ -278,8 +294,23 @@ std::vector<std::uint32_t> grade_level(const TriangleMesh& mesh, std::vector<Sam
   };
   std::vector<Conflict> conflicts;
   const auto is_new = [&](std::uint32_t s) { return s >= begin && s < end; };
+  // Only samples with a new sample closer than the limit can take part in a conflict.
+  std::vector<Vec3> positions(end);
+  std::vector<std::uint32_t> new_ids;
+  for (std::uint32_t s = 0; s < end; ++s) positions[s] = samples[s].position;
+  for (std::uint32_t s = begin; s < end; ++s) new_ids.push_back(s);
+  const bool bounded = std::isfinite(limit);
+  const PointGrid grid(positions, new_ids, bounded ? limit : 1.0);
+  const double limit2 = limit * limit;
   for (std::uint32_t a = 0; a < end; ++a) {
     const Sample& sa = samples[a];
+    if (bounded && !is_new(a)) {
+      bool near = false;
+      grid.for_each_near(sa.position, [&](std::uint32_t b) {
+        near = near || squared_distance(sa.position, positions[b]) < limit2;
+      });
+      if (!near) continue;
+    }
     for (const auto& [face, enter] : query.entry_radii(sa.position, sa.where.face, limit)) {
       for (std::uint32_t b : samples_in_face[face]) {
         if (b == a || b >= end) continue;

@@ -2,6 +2,8 @@
 // The hpdsmt executable end to end: help, reports on real meshes, errors on broken files.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -27,7 +29,9 @@ RunResult run(const std::string& args) {
   static int counter = 0;
   const std::filesystem::path dir = std::filesystem::path(HPDSMT_TEST_TMP_DIR) / "cli_runs";
   std::filesystem::create_directories(dir);
-  const std::string stem = (dir / ("run" + std::to_string(++counter))).string();
+  // ctest runs tests as parallel processes: the pid keeps their files apart.
+  const std::string stem =
+      (dir / ("run" + std::to_string(getpid()) + "_" + std::to_string(++counter))).string();
   const std::string cmd =
       std::string("\"") + HPDSMT_CLI_PATH + "\" " + args + " >\"" + stem + ".out\" 2>\"" + stem + ".err\"";
   const int status = std::system(cmd.c_str());
@@ -38,7 +42,12 @@ RunResult run(const std::string& args) {
   return r;
 }
 
-std::string quoted(const std::filesystem::path& p) { return "\"" + p.string() + "\""; }
+std::string quoted(const std::filesystem::path& p) {
+  std::string q(1, '"');  // appended piecewise: GCC 12 warns (-Wrestrict) on "\"" + s + "\""
+  q += p.string();
+  q += '"';
+  return q;
+}
 
 void write_text(const std::filesystem::path& p, const std::string& text) {
   std::ofstream out(p, std::ios::binary);

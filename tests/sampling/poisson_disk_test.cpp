@@ -54,8 +54,12 @@ void check_hierarchy(const TriangleMesh& mesh, const SamplingResult& r, std::siz
     for (std::size_t i = begin; i < end; ++i) {
       EXPECT_GE(r.samples[i].alpha, rw * (1 - 1e-12));
       EXPECT_DOUBLE_EQ(r.samples[i].radius, rw);
-      if (i > begin) EXPECT_LE(r.samples[i].alpha, r.samples[i - 1].alpha);
-      if (w > 0) EXPECT_DOUBLE_EQ(r.samples[i].beta, r.levels[w - 1].covering_radius);
+      if (i > begin) {
+        EXPECT_LE(r.samples[i].alpha, r.samples[i - 1].alpha);
+      }
+      if (w > 0) {
+        EXPECT_DOUBLE_EQ(r.samples[i].beta, r.levels[w - 1].covering_radius);
+      }
     }
     if (w == 0 || end == begin) continue;
     const double beta = r.levels[w - 1].covering_radius;
@@ -121,7 +125,9 @@ TEST(LocalizedNeighborhood, ThinWallSeparatesTheTwoSides) {
   }
   // The entry radius of a bottom face is at least the distance around the rim.
   for (const auto& [f, enter] : query.entry_radii(p, top, 2.0)) {
-    if (face_centroid(mesh, Face(f)).z < 1e-12) EXPECT_GT(enter, 0.45);
+    if (face_centroid(mesh, Face(f)).z < 1e-12) {
+      EXPECT_GT(enter, 0.45);
+    }
   }
 }
 

@@ -51,6 +51,8 @@ class NeighborhoodQuery {
   std::vector<std::uint32_t> stack_;
   std::vector<double> best_;
   std::vector<std::pair<std::uint32_t, double>> entries_;
+  using HeapItem = std::pair<double, std::uint32_t>;
+  std::vector<HeapItem> heap_;
 };
 
 }  // namespace hpdsmt

@@ -1,0 +1,310 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hpdsmt/sampling/local_feature_size.h"
+
+// GCC 12 reports a false "potential null pointer dereference" inside CGAL's TDS once
+// inlined here (-Wnull-dereference is a project warning); silence it for CGAL's code only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wnull-dereference"
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Delaunay_triangulation_cell_base_3.h>
+#include <CGAL/Cartesian_converter.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_cell_base_with_info_3.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
+#pragma GCC diagnostic pop
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <string>
+#include <utility>
+
+#include "hpdsmt/mesh/exceptions.h"
+
+namespace hpdsmt {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+// Circumcenters of flat cells are constructed with a lazy exact kernel (see circumcenter).
+using ExactKernel = CGAL::Exact_predicates_exact_constructions_kernel;
+using ToExact = CGAL::Cartesian_converter<Kernel, ExactKernel>;
+// Vertex info: the index of the group of coincident mesh vertices it stands for.
+// Cell info: the index of the cell's circumcenter (finite cells only).
+using VertexBase = CGAL::Triangulation_vertex_base_with_info_3<std::uint32_t, Kernel>;
+using CellBase = CGAL::Triangulation_cell_base_with_info_3<std::uint32_t, Kernel,
+                                                            CGAL::Delaunay_triangulation_cell_base_3<Kernel>>;
+using Tds = CGAL::Triangulation_data_structure_3<VertexBase, CellBase>;
+using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
+
+constexpr double infinity = std::numeric_limits<double>::infinity();
+
+bool lex_less(const Vec3& a, const Vec3& b) {
+  if (a.x != b.x) return a.x < b.x;
+  if (a.y != b.y) return a.y < b.y;
+  return a.z < b.z;
+}
+
+Vec3 to_vec3(const Point& p) { return {p.x(), p.y(), p.z()}; }
+Point to_point(const Vec3& p) { return {p.x, p.y, p.z}; }
+
+// Sums vectors in lexicographic order, so that the floating-point result does not depend
+// on the order in which the contributions were found (vertex numbering, cell layout).
+Vec3 canonical_sum(std::vector<Vec3>& terms) {
+  std::sort(terms.begin(), terms.end(), lex_less);
+  Vec3 sum;
+  for (const Vec3& t : terms) sum += t;
+  return sum;
+}
+
+// Twice the area times the unit normal of triangle (a, b, c), computed from the
+// lexicographically smallest corner (a cyclic rotation keeps the orientation).
+Vec3 canonical_area_normal(const Vec3& a, const Vec3& b, const Vec3& c) {
+  if (lex_less(b, a) && !lex_less(c, b)) return cross(c - b, a - b);  // b first: (b, c, a)
+  if (lex_less(c, a) && lex_less(c, b)) return cross(a - c, b - c);   // c first: (c, a, b)
+  return cross(b - a, c - a);
+}
+
+// Circumcenter of the tetrahedron q (corners in a canonical order). Grids and symmetric
+// shapes are full of nearly cospherical points whose flat Delaunay cells get wildly wrong
+// double-precision circumcenters (spurious far poles). In double precision the error is at
+// most a few ulps of |a| |b| |c| on the determinant; above the threshold below that bounds
+// the error of the centre by ~1e-9 of the cell's edge length. Flatter cells are
+// constructed exactly (lazily: intervals first) and rounded.
+Vec3 circumcenter(const std::array<Vec3, 4>& q, const ToExact& to_exact) {
+  const Vec3 a = q[1] - q[0];
+  const Vec3 b = q[2] - q[0];
+  const Vec3 c = q[3] - q[0];
+  const Vec3 bc = cross(b, c);
+  const Vec3 ca = cross(c, a);
+  const Vec3 ab = cross(a, b);
+  const double det = dot(a, bc);
+  if (std::abs(det) > 1e-6 * norm(a) * norm(b) * norm(c)) {
+    return q[0] + (squared_norm(a) * bc + squared_norm(b) * ca + squared_norm(c) * ab) / (2.0 * det);
+  }
+  const ExactKernel::Point_3 e = CGAL::circumcenter(to_exact(to_point(q[0])), to_exact(to_point(q[1])),
+                                                    to_exact(to_point(q[2])), to_exact(to_point(q[3])));
+  return {CGAL::to_double(e.x()), CGAL::to_double(e.y()), CGAL::to_double(e.z())};
+}
+
+double percentile(const std::vector<double>& sorted, double q) {
+  const double pos = q * static_cast<double>(sorted.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  if (lo + 1 >= sorted.size()) return sorted.back();
+  const double frac = pos - static_cast<double>(lo);
+  return sorted[lo] + frac * (sorted[lo + 1] - sorted[lo]);
+}
+
+void fill_statistics(LfsEstimate& result) {
+  const std::vector<double>& v = result.per_vertex;
+  const auto it = std::min_element(v.begin(), v.end());  // first of the ties: smallest index
+  result.argmin_vertex = static_cast<std::uint32_t>(it - v.begin());
+  std::vector<double> sorted = v;
+  std::sort(sorted.begin(), sorted.end());
+  result.min = sorted.front();
+  result.max = sorted.back();
+  result.median = percentile(sorted, 0.5);
+  result.p01 = percentile(sorted, 0.01);
+  result.p05 = percentile(sorted, 0.05);
+}
+
+// Mesh vertices grouped by position: members of group g are order[begin[g] .. begin[g + 1]),
+// in increasing index; groups are in lexicographic order of their position.
+struct CoincidentGroups {
+  std::vector<std::uint32_t> order;
+  std::vector<std::uint32_t> begin;
+  [[nodiscard]] std::uint32_t size() const { return static_cast<std::uint32_t>(begin.size() - 1); }
+};
+
+CoincidentGroups group_coincident(const std::vector<Vec3>& points) {
+  CoincidentGroups g{std::vector<std::uint32_t>(points.size()), {}};
+  std::iota(g.order.begin(), g.order.end(), 0U);
+  std::stable_sort(g.order.begin(), g.order.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return lex_less(points[a], points[b]); });
+  for (std::uint32_t i = 0; i < g.order.size(); ++i) {
+    if (i == 0 || lex_less(points[g.order[i - 1]], points[g.order[i]])) g.begin.push_back(i);
+  }
+  g.begin.push_back(static_cast<std::uint32_t>(g.order.size()));
+  return g;
+}
+
+// Outward normal (area weighted, not normalised) of the convex hull at a hull vertex: the
+// hull facets are the finite facets of its infinite cells. The outward side is read from the
+// cell's combinatorial orientation (putting any point outside the hull in place of the
+// infinite vertex gives a positively oriented cell), not from the position of a neighbour:
+// hull facets are often coplanar with their neighbours (the quads of a torus, the faces of a
+// box), which makes a geometric side test meaningless.
+Vec3 hull_normal(const Delaunay& dt, const std::vector<Delaunay::Cell_handle>& cells, std::vector<Vec3>& terms) {
+  terms.clear();
+  for (const Delaunay::Cell_handle& c : cells) {
+    if (!dt.is_infinite(c)) continue;
+    const int i = c->index(dt.infinite_vertex());
+    std::array<Vec3, 3> q;
+    for (int k = 0, m = 0; k < 4; ++k) {
+      if (k != i) q[static_cast<std::size_t>(m++)] = to_vec3(c->vertex(k)->point());
+    }
+    // (q0, q1, q2, infinite) is (v0, v1, v2, v3) with v_i moved last: 3 - i transpositions.
+    // A positive orientation puts the fourth point on the side of cross(q1 - q0, q2 - q0).
+    if ((3 - i) % 2 != 0) std::swap(q[1], q[2]);
+    terms.push_back(canonical_area_normal(q[0], q[1], q[2]));
+  }
+  return canonical_sum(terms);
+}
+
+// Area-weighted normal of the faces around the mesh vertices of one group.
+Vec3 mesh_normal(const TriangleMesh& mesh, const CoincidentGroups& groups, std::uint32_t group,
+                 std::vector<Vec3>& terms) {
+  terms.clear();
+  for (std::uint32_t k = groups.begin[group]; k < groups.begin[group + 1]; ++k) {
+    for (const Face f : mesh.incident_faces(Vertex(groups.order[k]))) {
+      const auto [a, b, c] = mesh.vertices(f);
+      terms.push_back(canonical_area_normal(mesh.position(a), mesh.position(b), mesh.position(c)));
+    }
+  }
+  return canonical_sum(terms);
+}
+
+}  // namespace
+
+LfsEstimate estimate_local_feature_size(const TriangleMesh& mesh, const LfsOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<Vec3>& points = mesh.positions();
+  const std::uint32_t n = mesh.n_vertices();
+  if (n < 4) {
+    throw InvalidArgument("estimate_local_feature_size: the mesh has " + std::to_string(n) +
+                          " vertices; at least 4 are needed");
+  }
+  Vec3 lo = points[0];
+  Vec3 hi = points[0];
+  for (std::uint32_t v = 0; v < n; ++v) {
+    if (!is_finite(points[v])) {
+      throw InvalidArgument("estimate_local_feature_size: vertex " + std::to_string(v) +
+                            " has a non-finite coordinate");
+    }
+    lo = component_min(lo, points[v]);
+    hi = component_max(hi, points[v]);
+  }
+  const double diagonal = distance(lo, hi);
+  if (!(diagonal > 0.0)) {
+    throw InvalidArgument("estimate_local_feature_size: all " + std::to_string(n) + " vertices coincide");
+  }
+
+  LfsEstimate result;
+  const CoincidentGroups groups = group_coincident(points);
+
+  Delaunay dt;
+  if (groups.size() >= 4) {
+    std::vector<std::pair<Point, std::uint32_t>> sites;
+    sites.reserve(groups.size());
+    for (std::uint32_t g = 0; g < groups.size(); ++g) {
+      sites.emplace_back(to_point(points[groups.order[groups.begin[g]]]), g);
+    }
+    dt.insert(sites.begin(), sites.end());  // spatially sorted with a fixed seed
+  }
+
+  if (dt.dimension() < 3) {
+    // Coplanar or collinear vertices: Voronoi cells are unbounded slabs and have no poles.
+    result.per_vertex.assign(n, diagonal);
+    result.hull_vertices = n;
+  } else {
+    // Voronoi vertices: one circumcenter per finite cell, computed from the corners in
+    // lexicographic order so that it does not depend on the cell's vertex order.
+    const ToExact to_exact;
+    std::vector<Vec3> centers;
+    centers.reserve(dt.number_of_finite_cells());
+    for (const Delaunay::Cell_handle c : dt.all_cell_handles()) {
+      if (dt.is_infinite(c)) {
+        c->info() = std::numeric_limits<std::uint32_t>::max();
+        continue;
+      }
+      std::array<Vec3, 4> q;
+      for (int k = 0; k < 4; ++k) q[static_cast<std::size_t>(k)] = to_vec3(c->vertex(k)->point());
+      std::sort(q.begin(), q.end(), lex_less);
+      c->info() = static_cast<std::uint32_t>(centers.size());
+      centers.push_back(circumcenter(q, to_exact));
+    }
+
+    std::vector<double> group_lfs(groups.size(), diagonal);
+    std::vector<char> group_on_hull(groups.size(), 0);
+    std::vector<Delaunay::Cell_handle> cells;
+    std::vector<Vec3> voronoi;
+    std::vector<Vec3> terms;
+    for (const Delaunay::Vertex_handle vh : dt.finite_vertex_handles()) {
+      const std::uint32_t g = vh->info();
+      const Vec3 p = to_vec3(vh->point());
+      cells.clear();
+      dt.incident_cells(vh, std::back_inserter(cells));
+      voronoi.clear();
+      bool on_hull = false;
+      for (const Delaunay::Cell_handle& c : cells) {
+        if (dt.is_infinite(c)) {
+          on_hull = true;
+        } else if (const Vec3& cc = centers[c->info()]; is_finite(cc)) {
+          voronoi.push_back(cc);  // guard only: flat cells are constructed exactly, see circumcenter
+        }
+      }
+
+      // Farthest Voronoi vertex; ties broken by position so the choice is order-free.
+      double far2 = -1.0;
+      Vec3 far;
+      for (const Vec3& c : voronoi) {
+        const double d2 = squared_distance(c, p);
+        if (d2 > far2 || (d2 == far2 && lex_less(c, far))) {
+          far2 = d2;
+          far = c;
+        }
+      }
+
+      // Direction of the first pole, and its distance (infinite on the hull).
+      Vec3 direction;
+      double plus = infinity;
+      if (on_hull) {
+        const Vec3 outward = hull_normal(dt, cells, terms);
+        direction = outward;
+        if (options.use_face_normals_for_hull) {
+          const Vec3 face_based = mesh_normal(mesh, groups, g, terms);
+          if (dot(face_based, outward) > 0.0) direction = face_based;
+        }
+      } else if (far2 >= 0.0) {
+        direction = far - p;
+        plus = std::sqrt(far2);
+      }
+
+      // Second pole: farthest Voronoi vertex on the other side of p.
+      double minus2 = -1.0;
+      for (const Vec3& c : voronoi) {
+        const Vec3 d = c - p;
+        if (dot(d, direction) < 0.0) minus2 = std::max(minus2, squared_norm(d));
+      }
+
+      double lfs = diagonal;
+      if (minus2 >= 0.0) {
+        lfs = std::min(plus, std::sqrt(minus2));
+      } else if (far2 >= 0.0) {
+        // No second pole: off the hull that is |p+ - v|; on the hull, where p+ is at
+        // infinity, the farthest finite Voronoi vertex stands in (always finite).
+        lfs = std::sqrt(far2);
+      }
+      group_lfs[g] = std::min(lfs, diagonal);
+      group_on_hull[g] = on_hull ? 1 : 0;
+    }
+
+    result.per_vertex.assign(n, diagonal);
+    for (std::uint32_t g = 0; g < groups.size(); ++g) {
+      for (std::uint32_t k = groups.begin[g]; k < groups.begin[g + 1]; ++k) {
+        result.per_vertex[groups.order[k]] = group_lfs[g];
+        if (group_on_hull[g] != 0) ++result.hull_vertices;
+      }
+    }
+  }
+
+  fill_statistics(result);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace hpdsmt

@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Internal: a uniform grid hash over points for neighbour queries within one cell size.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "hpdsmt/mesh/vec3.h"
+
+namespace hpdsmt {
+
+// Uniform grid hash over cells of size h; neighbours within h are in the 27 cells around.
+class PointGrid {
+ public:
+  PointGrid(const std::vector<Vec3>& points, double h) : h_(h) {
+    for (std::uint32_t i = 0; i < points.size(); ++i) cells_[key(cell(points[i]))].push_back(i);
+  }
+  PointGrid(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& ids, double h) : h_(h) {
+    for (std::uint32_t id : ids) cells_[key(cell(points[id]))].push_back(id);
+  }
+  template <class F>
+  void for_each_near(const Vec3& p, F&& f) const {
+    const auto c = cell(p);
+    for (long dx = -1; dx <= 1; ++dx) {
+      for (long dy = -1; dy <= 1; ++dy) {
+        for (long dz = -1; dz <= 1; ++dz) {
+          const auto it = cells_.find(key({c[0] + dx, c[1] + dy, c[2] + dz}));
+          if (it == cells_.end()) continue;
+          for (std::uint32_t j : it->second) f(j);
+        }
+      }
+    }
+  }
+
+ private:
+  [[nodiscard]] std::array<long, 3> cell(const Vec3& p) const {
+    return {static_cast<long>(std::floor(p.x / h_)), static_cast<long>(std::floor(p.y / h_)),
+            static_cast<long>(std::floor(p.z / h_))};
+  }
+  static std::uint64_t key(const std::array<long, 3>& c) {
+    const auto u = [](long v) { return static_cast<std::uint64_t>(v) & 0x1fffffULL; };
+    return (u(c[0]) << 42) | (u(c[1]) << 21) | u(c[2]);
+  }
+  double h_;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
+};
+
+
+}  // namespace hpdsmt
