@@ -113,11 +113,16 @@ class LevelSampler {
       for (const Fragment& frag : fragments) {
         if (covered(frag)) continue;
         if (static_cast<int>(frag.depth) >= options_.max_fragment_depth) {
-          ++info.unresolved_fragments;
+          if (blocked(frag, true)) {
+            ++info.blocked_fragments;
+          } else {
+            ++info.unresolved_fragments;
+          }
           continue;
         }
-        if (frag.depth >= 2 && blocked(frag, info)) {
+        if (frag.depth >= 2 && blocked(frag, false)) {
           ++info.blocked_fragments;
+          ++info.asymmetric_rejections;
           continue;
         }
         const double mu[3] = {0.5 * (frag.u[0] + frag.u[1]), 0.5 * (frag.u[1] + frag.u[2]),
@@ -185,11 +190,11 @@ class LevelSampler {
     return false;
   }
 
-  bool in_some_disk(std::uint32_t face, const Vec3& x) const {
+  std::uint32_t disk_holding(std::uint32_t face, const Vec3& x) const {
     for (std::uint32_t s : disks_[face]) {
-      if (squared_distance(samples_[s].position, x) < radius2_) return true;
+      if (squared_distance(samples_[s].position, x) < radius2_) return s;
     }
-    return false;
+    return Vertex::invalid_index;
   }
 
   // A sample inside N_r(x), or invalid when x could take a sample.
@@ -205,38 +210,54 @@ class LevelSampler {
   // When the radius exceeds the local feature size, N_r is not symmetric: a point x may lie
   // in no sample's neighbourhood while its own neighbourhood holds a sample t (two sides of
   // a thin part near its rim). No sample can ever go there, so such a region stays out of
-  // N_r of the level; it is covered by N_d(t) with d the localized distance from t to x.
-  // A fragment whose corners and centre all conflict, at least one this way, is dropped and
-  // the level's covering radius grows to the largest such d (reported; it is the beta that
-  // the next level's graded prefixes get).
-  bool blocked(const Fragment& f, SamplingLevel& info) {
+  // N_r of the level. A fragment whose corners and centre all conflict, at least one this
+  // way, is dropped (as is a fragment at the depth limit), and the level's covering radius
+  // grows to a certified bound for it: for a candidate sample t, every x of the fragment has
+  // localized distance max(enter_t(face), |t - x|) <= max(enter_t(face), max over corners
+  // |t - corner|), the distance being convex; the best candidate gives the bound. It is the
+  // beta that the next level's graded prefixes get.
+  bool blocked(const Fragment& f, bool at_depth_limit) {
     const double cu = (f.u[0] + f.u[1] + f.u[2]) / 3.0;
     const double cv = (f.v[0] + f.v[1] + f.v[2]) / 3.0;
     const std::array<std::pair<double, double>, 4> probes = {
         {{f.u[0], f.v[0]}, {f.u[1], f.v[1]}, {f.u[2], f.v[2]}, {cu, cv}}};
-    std::array<std::pair<std::uint32_t, Vec3>, 4> pending;
-    std::size_t n_pending = 0;
+    std::array<std::uint32_t, 8> candidates{};
+    std::size_t n_candidates = 0;
+    bool asymmetric = false;
     for (const auto& [u, v] : probes) {
       const Vec3 x = point(f.face, u, v);
-      if (in_some_disk(f.face, x)) continue;
+      const std::uint32_t holder = disk_holding(f.face, x);
+      if (holder != Vertex::invalid_index) {
+        candidates[n_candidates++] = holder;
+        continue;
+      }
       const std::uint32_t t = blocking_sample(f.face, x);
-      if (t == Vertex::invalid_index) return false;
-      pending[n_pending++] = {t, x};
+      if (t == Vertex::invalid_index) {
+        if (!at_depth_limit) return false;  // a dart may still go there
+        continue;
+      }
+      candidates[n_candidates++] = t;
+      asymmetric = true;
     }
-    if (n_pending == 0) return false;
-    for (std::size_t i = 0; i < n_pending; ++i) {
-      const auto& [t, x] = pending[i];
-      const Sample& s = samples_[t];
-      double d = 4.0 * radius_;
-      for (const auto& [g, enter] : query_.entry_radii(s.position, s.where.face, 4.0 * radius_)) {
+    if ((!asymmetric && !at_depth_limit) || n_candidates == 0) return false;
+    const std::array<Vec3, 3> corners = {point(f.face, f.u[0], f.v[0]), point(f.face, f.u[1], f.v[1]),
+                                         point(f.face, f.u[2], f.v[2])};
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n_candidates; ++i) {
+      const Sample& s = samples_[candidates[i]];
+      double far = 0.0;
+      for (const Vec3& c : corners) far = std::max(far, distance(s.position, c));
+      if (far >= best) continue;
+      for (const auto& [g, enter] : query_.entry_radii(s.position, s.where.face, std::min(best, 4.0 * radius_))) {
         if (g == f.face) {
-          d = std::max(enter, distance(s.position, x));
+          best = std::min(best, std::max(enter, far));
           break;
         }
       }
-      blocked_cover_ = std::max(blocked_cover_, d);
     }
-    ++info.asymmetric_rejections;
+    if (!std::isfinite(best)) return false;
+    // A hair above the bound: the neighbourhoods are open balls.
+    blocked_cover_ = std::max(blocked_cover_, best * (1.0 + 1e-12));
     return true;
   }
 

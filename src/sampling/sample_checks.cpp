@@ -6,6 +6,7 @@
 
 #include "hpdsmt/sampling/localized_neighborhood.h"
 #include "hpdsmt/util/random.h"
+#include "sampling/point_grid.h"
 
 namespace hpdsmt {
 
@@ -39,10 +40,11 @@ ConflictCheck check_conflict_free(const TriangleMesh& mesh, const std::vector<Su
     }
   }
   // Pairs close in space that the surface separates: the thin-part situation.
+  const PointGrid grid(pos, alpha);
   for (std::uint32_t i = 0; i < samples.size(); ++i) {
-    for (std::uint32_t j = i + 1; j < samples.size() && samples.size() <= 20000; ++j) {
-      if (distance(pos[i], pos[j]) < alpha) ++out.euclidean_closer;
-    }
+    grid.for_each_near(pos[i], [&](std::uint32_t j) {
+      if (j > i && distance(pos[i], pos[j]) < alpha) ++out.euclidean_closer;
+    });
   }
   return out;
 }

@@ -11,6 +11,8 @@
 #include "hpdsmt/mesh/procedural.h"
 #include "hpdsmt/sampling/localized_neighborhood.h"
 #include "hpdsmt/sampling/sample_checks.h"
+#include "hpdsmt/io/load_surface.h"
+#include "test_paths.h"
 
 using namespace hpdsmt;
 
@@ -49,7 +51,9 @@ void check_hierarchy(const TriangleMesh& mesh, const SamplingResult& r, std::siz
     // P1 at the certified covering radius: r_w unless the radius exceeds the feature size.
     EXPECT_GE(r.levels[w].covering_radius, rw);
     const CoverageCheck cover = check_coverage(mesh, level_points, r.levels[w].covering_radius, dense);
-    EXPECT_EQ(cover.uncovered, 0u) << "P1 fails on level " << w + 1;
+    EXPECT_EQ(cover.uncovered, 0u) << "P1 fails on level " << w + 1 << " of " << r.levels.size() << ": r "
+                                   << rw << ", covering radius " << r.levels[w].covering_radius
+                                   << ", blocked fragments " << r.levels[w].blocked_fragments;
     // Graded prefixes inside the level: alpha >= r_w, non-increasing, beta = r_{w-1}.
     for (std::size_t i = begin; i < end; ++i) {
       EXPECT_GE(r.samples[i].alpha, rw * (1 - 1e-12));
@@ -219,3 +223,22 @@ TEST(PoissonDisk, RefusesARadiusOverBudgetAndOpenMeshes) {
   opt.finest_radius = 0.3;
   EXPECT_THROW((void)sample_hierarchy(open_mesh, opt), TopologyError);
 }
+
+class PoissonDiskSharedMeshes : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(PoissonDiskSharedMeshes, HierarchyFromTheLocalFeatureSize) {
+  HPDSMT_REQUIRE_DATA(path, GetParam());
+  const LoadedSurface surface = load_closed_surface(path);
+  SamplingOptions opt;  // finest radius from the poles, as §6.2
+  opt.seed = 17;
+  const SamplingResult r = sample_hierarchy(surface.mesh, opt);
+  EXPECT_GT(r.lfs_min, 0.0);
+  EXPECT_DOUBLE_EQ(r.finest_radius, r.lfs_min);
+  check_hierarchy(surface.mesh, r, 30000, 1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Data, PoissonDiskSharedMeshes, ::testing::Values("kitten.off", "elephant.off", "fertility.off"),
+                         [](const auto& p) {
+                           std::string n = p.param;
+                           return n.substr(0, n.find('.'));
+                         });

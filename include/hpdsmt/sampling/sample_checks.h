@@ -15,7 +15,7 @@ namespace hpdsmt {
 struct ConflictCheck {
   std::size_t violations = 0;  ///< ordered pairs (p, q) with q in N_alpha(p)
   double closest_localized = 0.0;  ///< smallest |p - q| over pairs with q in a face of the flood of p
-  std::size_t euclidean_closer = 0;  ///< pairs closer than alpha in space but not on the surface
+  std::size_t euclidean_closer = 0;  ///< unordered pairs closer than alpha in space (on the surface or not)
 };
 
 /// P2: no sample lies in the localized alpha-neighbourhood of another.
