@@ -97,6 +97,8 @@ int run_sample(SampleArgs& args) {
                         {"blocked_fragments", l.blocked_fragments},
                         {"unresolved_fragments", l.unresolved_fragments},
                         {"ungraded", l.ungraded},
+                        {"close_pairs", l.close_pairs},
+                        {"misplaced_pairs", l.misplaced_pairs},
                         {"seconds", l.seconds}});
     }
     j["per_level"] = levels;
@@ -117,10 +119,16 @@ int run_sample(SampleArgs& args) {
   if (r.lfs_min > 0.0) std::printf("local feature size at the vertices: min %.6g, median %.6g\n", r.lfs_min, r.lfs_median);
   std::size_t blocked = 0;
   std::size_t unresolved = 0;
+  std::size_t misplaced = 0;
+  std::size_t misplaced_levels = 0;
   for (const SamplingLevel& l : r.levels) {
     blocked += l.blocked_fragments;
     unresolved += l.unresolved_fragments;
+    misplaced += l.misplaced_pairs;
+    misplaced_levels += l.misplaced_pairs > 0 ? 1 : 0;
   }
+  std::printf("misplaced pairs %zu over %zu of %zu levels (finest level: %zu)\n", misplaced, misplaced_levels,
+              r.levels.size(), r.levels.empty() ? std::size_t{0} : r.levels.back().misplaced_pairs);
   std::printf("blocked fragments %zu, unresolved fragments %zu; nearest neighbour / r: min %.3f, mean %.3f\n",
               blocked, unresolved, noise.min_nn, noise.mean_nn);
   std::printf("time: lfs %.3f s, sampling %.3f s, grading %.3f s\nwrote %s\n", r.seconds_lfs, r.seconds_sampling,

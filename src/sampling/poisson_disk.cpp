@@ -12,6 +12,7 @@
 #include "hpdsmt/mesh/exceptions.h"
 #include "hpdsmt/sampling/local_feature_size.h"
 #include "hpdsmt/sampling/localized_neighborhood.h"
+#include "hpdsmt/sampling/misplaced_pairs.h"
 #include "hpdsmt/util/random.h"
 #include "sampling/point_grid.h"
 
@@ -457,6 +458,14 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
       const double r = finest * std::pow(options.ratio, -static_cast<double>(n_levels - w));
       level_begin.push_back(static_cast<std::uint32_t>(samples.size()));
       result.levels.push_back(sampler.run(w, r, n_levels));
+      if (options.count_misplaced_pairs) {
+        std::vector<SurfacePoint> where;
+        where.reserve(samples.size());
+        for (const Sample& smp : samples) where.push_back(smp.where);
+        const MisplacedPairs mp = count_misplaced_pairs(mesh, where, r, result.levels.back().covering_radius);
+        result.levels.back().close_pairs = mp.candidates;
+        result.levels.back().misplaced_pairs = mp.misplaced;
+      }
       report_progress(options.progress, "sampling", static_cast<double>(w) / n_levels);
     }
     level_begin.push_back(static_cast<std::uint32_t>(samples.size()));

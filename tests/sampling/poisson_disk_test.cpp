@@ -242,3 +242,30 @@ INSTANTIATE_TEST_SUITE_P(Data, PoissonDiskSharedMeshes, ::testing::Values("kitte
                            std::string n = p.param;
                            return n.substr(0, n.find('.'));
                          });
+
+TEST(PoissonDisk, MisplacedPairsOnlyAcrossThinParts) {
+  // On a sphere no two samples are closer than r in space: nothing to misplace.
+  {
+    const TriangleMesh mesh = TriangleMesh::from_soup(icosphere(3));
+    SamplingOptions opt;
+    opt.finest_radius = 0.2;
+    const SamplingResult r = sample_hierarchy(mesh, opt);
+    for (const SamplingLevel& l : r.levels) {
+      EXPECT_EQ(l.close_pairs, 0u);
+      EXPECT_EQ(l.misplaced_pairs, 0u);
+    }
+  }
+  // A plate thinner than r: samples face each other across it; those near the rim share the
+  // rim between their Voronoi regions, and are misplaced; those far inside are not adjacent.
+  {
+    const TriangleMesh mesh = TriangleMesh::from_soup(box({1.0, 1.0, 0.04}, 0.05));
+    SamplingOptions opt;
+    opt.finest_radius = 0.1;
+    opt.coarsest_radius = 0.1;
+    const SamplingResult r = sample_hierarchy(mesh, opt);
+    const SamplingLevel& l = r.levels.back();
+    EXPECT_GT(l.close_pairs, 10u);
+    EXPECT_GT(l.misplaced_pairs, 0u);
+    EXPECT_LT(l.misplaced_pairs, l.close_pairs);
+  }
+}

@@ -40,6 +40,8 @@ struct SamplingOptions {
   /// Subdivision depth of the uncovered triangle fragments before a fragment is declared
   /// unresolved (reported; 0 expected).
   int max_fragment_depth = 24;
+  /// Count the misplaced pairs of every level (§4.1; a diagnostic, not needed to sample).
+  bool count_misplaced_pairs = true;
   ProgressCallback progress;
 };
 
@@ -66,6 +68,8 @@ struct SamplingLevel {
   /// Certified covering radius of P_w: r_w, or more where the radius exceeds the local
   /// feature size and some points can lie in no N_{r_w} (measured at fragment corners).
   double covering_radius = 0.0;
+  std::size_t close_pairs = 0;      ///< pairs of P_w closer than r_w in space (not on the surface)
+  std::size_t misplaced_pairs = 0;  ///< of those, the adjacent ones (§4.1)
   double seconds = 0.0;
 };
 

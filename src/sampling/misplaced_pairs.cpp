@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hpdsmt/sampling/misplaced_pairs.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "hpdsmt/sampling/localized_neighborhood.h"
+#include "sampling/point_grid.h"
+
+namespace hpdsmt {
+
+namespace {
+
+// The part of segment [a, b] where |x - p|^2 <= |x - t|^2, as an interval of the segment
+// parameter intersected into [lo, hi].
+void clip_to_halfspace(const Vec3& a, const Vec3& b, const Vec3& p, const Vec3& t, double& lo, double& hi) {
+  // |x-p|^2 - |x-t|^2 = 2 x.(t - p) + |p|^2 - |t|^2 <= 0, with x = a + s (b - a).
+  const Vec3 n = t - p;
+  const double c0 = 2.0 * dot(a, n) + squared_norm(p) - squared_norm(t);
+  const double c1 = 2.0 * dot(b - a, n);
+  if (std::abs(c1) < 1e-300) {
+    if (c0 > 0.0) hi = lo - 1.0;  // empty
+    return;
+  }
+  const double s = -c0 / c1;
+  if (c1 > 0.0) {
+    hi = std::min(hi, s);
+  } else {
+    lo = std::max(lo, s);
+  }
+}
+
+}  // namespace
+
+MisplacedPairs count_misplaced_pairs(const TriangleMesh& mesh, const std::vector<SurfacePoint>& samples, double alpha,
+                                     double beta) {
+  MisplacedPairs out;
+  std::vector<Vec3> pos(samples.size());
+  for (std::size_t i = 0; i < samples.size(); ++i) pos[i] = position(mesh, samples[i]);
+  const PointGrid near_alpha(pos, alpha);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> candidates;
+  for (std::uint32_t i = 0; i < pos.size(); ++i) {
+    near_alpha.for_each_near(pos[i], [&](std::uint32_t j) {
+      if (j > i && squared_distance(pos[i], pos[j]) < alpha * alpha) candidates.emplace_back(i, j);
+    });
+  }
+  std::sort(candidates.begin(), candidates.end());
+  out.candidates = candidates.size();
+  if (candidates.empty()) return out;
+
+  NeighborhoodQuery query(mesh);
+  std::map<std::uint32_t, std::vector<std::uint32_t>> reach;  // sample -> sorted faces of N_beta
+  const auto faces_of = [&](std::uint32_t s) -> const std::vector<std::uint32_t>& {
+    auto it = reach.find(s);
+    if (it == reach.end()) {
+      std::vector<std::uint32_t> f = query.faces_within(pos[s], samples[s].face, beta);
+      std::sort(f.begin(), f.end());
+      it = reach.emplace(s, std::move(f)).first;
+    }
+    return it->second;
+  };
+  const PointGrid near_beta(pos, 2.0 * beta);
+  for (const auto& [p, q] : candidates) {
+    const std::vector<std::uint32_t> fp = faces_of(p);
+    const std::vector<std::uint32_t>& fq = faces_of(q);
+    std::vector<std::uint32_t> shared;
+    std::set_intersection(fp.begin(), fp.end(), fq.begin(), fq.end(), std::back_inserter(shared));
+    if (shared.empty()) continue;
+    // Other samples that may own points of the shared faces.
+    std::vector<std::uint32_t> others;
+    near_beta.for_each_near(pos[p], [&](std::uint32_t t) {
+      if (t != p && t != q) others.push_back(t);
+    });
+    std::sort(others.begin(), others.end());
+    bool adjacent = false;
+    for (std::uint32_t f : shared) {
+      const auto v = mesh.vertices(Face(f));
+      const std::array<Vec3, 3> c = {mesh.position(v[0]), mesh.position(v[1]), mesh.position(v[2])};
+      // Bisector plane of p and q cut with the triangle: a segment [a, b].
+      const Vec3 n = pos[q] - pos[p];
+      const Vec3 m = (pos[p] + pos[q]) * 0.5;
+      std::array<Vec3, 3> hits{};
+      int n_hits = 0;
+      for (int e = 0; e < 3 && n_hits < 3; ++e) {
+        const Vec3& x = c[e];
+        const Vec3& y = c[(e + 1) % 3];
+        const double dx = dot(x - m, n);
+        const double dy = dot(y - m, n);
+        if ((dx <= 0.0 && dy > 0.0) || (dx > 0.0 && dy <= 0.0)) hits[n_hits++] = x + (y - x) * (dx / (dx - dy));
+      }
+      if (n_hits < 2) continue;
+      double lo = 0.0;
+      double hi = 1.0;
+      // Only points inside N_beta(p) (hence of q too, on the bisector) can be owned by p.
+      {
+        const Vec3 d = hits[1] - hits[0];
+        const Vec3 w = hits[0] - pos[p];
+        const double qa = squared_norm(d);
+        const double qb = 2.0 * dot(d, w);
+        const double qc = squared_norm(w) - beta * beta;
+        const double disc = qb * qb - 4.0 * qa * qc;
+        if (qa <= 0.0 || disc <= 0.0) continue;
+        const double root = std::sqrt(disc);
+        lo = std::max(lo, (-qb - root) / (2.0 * qa));
+        hi = std::min(hi, (-qb + root) / (2.0 * qa));
+        if (lo > hi) continue;
+      }
+      for (std::uint32_t t : others) {
+        const std::vector<std::uint32_t>& ft = faces_of(t);
+        if (!std::binary_search(ft.begin(), ft.end(), f)) continue;
+        clip_to_halfspace(hits[0], hits[1], pos[p], pos[t], lo, hi);
+        if (lo > hi) break;
+      }
+      if (lo <= hi) {
+        adjacent = true;
+        break;
+      }
+    }
+    if (adjacent) ++out.misplaced;
+  }
+  return out;
+}
+
+}  // namespace hpdsmt
