@@ -9,6 +9,9 @@
 #include <sstream>
 #include <tuple>
 
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
 #include "hpdsmt/mesh/exceptions.h"
 #include "hpdsmt/sampling/local_feature_size.h"
 #include "hpdsmt/sampling/localized_neighborhood.h"
@@ -63,7 +66,7 @@ class LevelSampler {
     Random rng(options_.seed, level);
 
     for (auto& d : disks_) d.clear();
-    for (std::uint32_t s = 0; s < samples_.size(); ++s) register_disk(s);
+    register_all_disks();
 
     std::vector<Fragment> fragments;
     for (std::uint32_t f = 0; f < mesh_.n_faces(); ++f) {
@@ -170,9 +173,25 @@ class LevelSampler {
     return std::abs(det) * geometry_[f.face].area;
   }
 
-  void register_disk(std::uint32_t s) {
-    const Sample& smp = samples_[s];
-    for (std::uint32_t g : query_.faces_within(smp.position, smp.where.face, radius_)) disks_[g].push_back(s);
+  // The neighbourhoods of all current samples, flooded in parallel by fixed chunks and
+  // merged in chunk order, so every face's list is in sample order whatever the scheduling.
+  void register_all_disks() {
+    const auto n = static_cast<std::uint32_t>(samples_.size());
+    constexpr std::uint32_t chunk = 512;
+    const std::uint32_t n_chunks = (n + chunk - 1) / chunk;
+    std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> found(n_chunks);
+    tbb::enumerable_thread_specific<NeighborhoodQuery> queries([this] { return NeighborhoodQuery(mesh_); });
+    tbb::parallel_for(std::uint32_t{0}, n_chunks, [&](std::uint32_t c) {
+      NeighborhoodQuery& query = queries.local();
+      auto& out = found[c];
+      for (std::uint32_t s = c * chunk; s < std::min(n, (c + 1) * chunk); ++s) {
+        const Sample& smp = samples_[s];
+        for (std::uint32_t g : query.faces_within(smp.position, smp.where.face, radius_)) out.emplace_back(g, s);
+      }
+    });
+    for (const auto& out : found) {
+      for (const auto& [g, s] : out) disks_[g].push_back(s);
+    }
   }
 
   // True when one sample's open ball (whose neighbourhood reaches the face) holds the whole
@@ -309,12 +328,10 @@ std::vector<std::uint32_t> grade_level(const TriangleMesh& mesh, std::vector<Sam
                                        const std::vector<std::vector<std::uint32_t>>& samples_in_face,
                                        std::uint32_t begin, std::uint32_t end, double limit,
                                        std::size_t& ungraded) {
-  NeighborhoodQuery query(mesh);
   struct Conflict {
     double d;
     std::uint32_t victim, keeper;
   };
-  std::vector<Conflict> conflicts;
   const auto is_new = [&](std::uint32_t s) { return s >= begin && s < end; };
   // Only samples with a new sample closer than the limit can take part in a conflict.
   std::vector<Vec3> positions(end);
@@ -324,7 +341,15 @@ std::vector<std::uint32_t> grade_level(const TriangleMesh& mesh, std::vector<Sam
   const bool bounded = std::isfinite(limit);
   const PointGrid grid(positions, new_ids, bounded ? limit : 1.0);
   const double limit2 = limit * limit;
-  for (std::uint32_t a = 0; a < end; ++a) {
+  // Conflicts are collected in parallel by fixed chunks of a; they are sorted afterwards.
+  constexpr std::uint32_t chunk = 256;
+  const std::uint32_t n_chunks = (end + chunk - 1) / chunk;
+  std::vector<std::vector<Conflict>> found(n_chunks);
+  tbb::enumerable_thread_specific<NeighborhoodQuery> queries([&mesh] { return NeighborhoodQuery(mesh); });
+  tbb::parallel_for(std::uint32_t{0}, n_chunks, [&](std::uint32_t c) {
+  NeighborhoodQuery& query = queries.local();
+  std::vector<Conflict>& conflicts = found[c];
+  for (std::uint32_t a = c * chunk; a < std::min(end, (c + 1) * chunk); ++a) {
     const Sample& sa = samples[a];
     if (bounded && !is_new(a)) {
       bool near = false;
@@ -345,6 +370,9 @@ std::vector<std::uint32_t> grade_level(const TriangleMesh& mesh, std::vector<Sam
       }
     }
   }
+  });
+  std::vector<Conflict> conflicts;
+  for (auto& f : found) conflicts.insert(conflicts.end(), f.begin(), f.end());
   std::sort(conflicts.begin(), conflicts.end(), [](const Conflict& x, const Conflict& y) {
     return std::tie(x.d, x.victim, x.keeper) < std::tie(y.d, y.victim, y.keeper);
   });
