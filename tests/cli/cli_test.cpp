@@ -59,7 +59,7 @@ const std::filesystem::path default_mesh = std::filesystem::path(HPDSMT_SOURCE_D
 }  // namespace
 
 TEST(Cli, HelpForEveryCommand) {
-  for (const char* cmd : {"--help", "info --help", "stats --help"}) {
+  for (const char* cmd : {"--help", "info --help", "stats --help", "sample --help"}) {
     const RunResult r = run(cmd);
     EXPECT_EQ(r.exit_code, 0) << cmd;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd << ": " << r.out;
@@ -224,4 +224,54 @@ TEST(Cli, NonManifoldMeshIsReportedNotRefused) {
   EXPECT_EQ(j["closed"], false);
   EXPECT_EQ(j["boundary_edges"], 6);
   EXPECT_EQ(j["hpdsmt_input_ok"], false);
+}
+
+TEST(Cli, SampleWritesADeterministicGradedPly) {
+  const auto dir = hpdsmt::test::scratch_dir("cli_sample");
+  const auto a = dir / "a.ply";
+  const auto b = dir / "b.ply";
+  RunResult r = run("sample " + quoted(default_mesh) + " -o " + quoted(a) + " --seed 7 --json -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(std::filesystem::exists(a));
+  r = run("sample " + quoted(default_mesh) + " -o " + quoted(b) + " --seed 7 -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(slurp(a), slurp(b)) << "same input, options and seed must give the same file";
+  const std::string ply = slurp(a);
+  const std::string header = ply.substr(0, ply.find("end_header"));
+  for (const char* prop : {"x", "y", "z", "level", "radius", "alpha", "beta", "face", "u", "v"}) {
+    EXPECT_NE(header.find(std::string(" ") + prop + "\n"), std::string::npos) << prop << " missing in\n" << header;
+  }
+  EXPECT_NE(header.find("element vertex " + std::to_string(j["samples"].get<std::size_t>()) + "\n"),
+            std::string::npos);
+  // Radii of the levels: a geometric progression of ratio 0.95 ending at the finest radius.
+  const auto& levels = j["per_level"];
+  ASSERT_GE(levels.size(), 2u);
+  for (std::size_t w = 1; w < levels.size(); ++w) {
+    EXPECT_NEAR(levels[w]["radius"].get<double>() / levels[w - 1]["radius"].get<double>(), 0.95, 1e-9);
+  }
+  EXPECT_NEAR(levels.back()["radius"].get<double>(), j["finest_radius"].get<double>(), 1e-12);
+  r = run("sample " + quoted(default_mesh) + " -o " + quoted(b) + " --seed 8 -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(slurp(a), slurp(b));
+}
+
+TEST(Cli, SampleRefusesOpenMeshesAndWritesNothing) {
+  const auto dir = hpdsmt::test::scratch_dir("cli_sample_open");
+  const auto open = dir / "open.off";
+  write_text(open, "OFF\n4 3 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n");
+  const auto out = dir / "out.ply";
+  RunResult r = run("sample " + quoted(open) + " -o " + quoted(out));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("open.off"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("3 boundary edges in 1 loop"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // A radius far below the budget is refused with the way out in the message.
+  r = run("sample " + quoted(default_mesh) + " -o " + quoted(out) + " --finest-radius 0.001");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("--finest-radius"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+  }
 }
