@@ -68,10 +68,20 @@ class LevelSampler {
     for (auto& d : disks_) d.clear();
     register_all_disks();
 
+    // The faces no single ball covers, found in parallel by fixed chunks kept in order.
     std::vector<Fragment> fragments;
-    for (std::uint32_t f = 0; f < mesh_.n_faces(); ++f) {
-      Fragment frag{f, 0, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
-      if (!covered(frag)) fragments.push_back(frag);
+    {
+      const std::uint32_t nf = mesh_.n_faces();
+      constexpr std::uint32_t chunk = 4096;
+      const std::uint32_t n_chunks = (nf + chunk - 1) / chunk;
+      std::vector<std::vector<Fragment>> open(n_chunks);
+      tbb::parallel_for(std::uint32_t{0}, n_chunks, [&](std::uint32_t c) {
+        for (std::uint32_t f = c * chunk; f < std::min(nf, (c + 1) * chunk); ++f) {
+          const Fragment frag{f, 0, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
+          if (!covered(frag)) open[c].push_back(frag);
+        }
+      });
+      for (const auto& part : open) fragments.insert(fragments.end(), part.begin(), part.end());
     }
 
     const std::size_t before = samples_.size();
@@ -113,6 +123,8 @@ class LevelSampler {
         if (!try_insert(SurfacePoint{frag.face, u, v}, level, info)) ++info.rejected_darts;
       }
       // Void refinement: drop covered fragments, split the others.
+      ++info.rounds;
+      info.fragments += fragments.size();
       next.clear();
       for (const Fragment& frag : fragments) {
         if (covered(frag)) continue;
@@ -194,20 +206,58 @@ class LevelSampler {
     }
   }
 
-  // True when one sample's open ball (whose neighbourhood reaches the face) holds the whole
-  // fragment: the ball and the fragment are convex, so the three corners suffice.
+  // True when the open balls of the samples whose neighbourhood reaches the face cover the
+  // whole fragment. All balls of a level have the radius r, so their union is the union over
+  // i of (ball i ∩ Voronoi cell i of the centres): the fragment is covered exactly when, for
+  // every i, the part of the fragment closer to centre i than to the other centres (a convex
+  // polygon: the triangle clipped by the bisector planes) lies in ball i, i.e. its vertices
+  // do. One ball holding the three corners is the quick case.
   bool covered(const Fragment& f) const {
     const Vec3 c0 = point(f.face, f.u[0], f.v[0]);
     const Vec3 c1 = point(f.face, f.u[1], f.v[1]);
     const Vec3 c2 = point(f.face, f.u[2], f.v[2]);
-    for (std::uint32_t s : disks_[f.face]) {
+    const std::vector<std::uint32_t>& balls = disks_[f.face];
+    for (std::uint32_t s : balls) {
       const Vec3& p = samples_[s].position;
       if (squared_distance(p, c0) < radius2_ && squared_distance(p, c1) < radius2_ &&
           squared_distance(p, c2) < radius2_) {
         return true;
       }
     }
-    return false;
+    if (balls.size() < 2) return false;
+    constexpr std::size_t max_vertices = 40;
+    if (balls.size() + 3 > max_vertices) return false;  // never seen; fall back to splitting
+    std::array<Vec3, max_vertices> poly{};
+    std::array<Vec3, max_vertices> clipped{};
+    for (std::uint32_t i : balls) {
+      const Vec3& xi = samples_[i].position;
+      std::size_t n = 3;
+      poly[0] = c0;
+      poly[1] = c1;
+      poly[2] = c2;
+      for (std::uint32_t j : balls) {
+        if (j == i || n == 0) continue;
+        const Vec3& xj = samples_[j].position;
+        // Keep |x - xi|^2 <= |x - xj|^2, i.e. 2 x.(xj - xi) <= |xj|^2 - |xi|^2.
+        const Vec3 normal = (xj - xi) * 2.0;
+        const double offset = squared_norm(xj) - squared_norm(xi);
+        std::size_t m = 0;
+        for (std::size_t k = 0; k < n; ++k) {
+          const Vec3& a = poly[k];
+          const Vec3& b = poly[(k + 1) % n];
+          const double da = dot(a, normal) - offset;
+          const double db = dot(b, normal) - offset;
+          if (da <= 0.0) clipped[m++] = a;
+          if ((da < 0.0 && db > 0.0) || (da > 0.0 && db < 0.0)) clipped[m++] = a + (b - a) * (da / (da - db));
+        }
+        n = m;
+        std::copy_n(clipped.begin(), n, poly.begin());
+      }
+      for (std::size_t k = 0; k < n; ++k) {
+        if (!(squared_distance(poly[k], xi) < radius2_)) return false;
+      }
+    }
+    return true;
   }
 
   std::uint32_t disk_holding(std::uint32_t face, const Vec3& x) const {
@@ -326,7 +376,7 @@ class LevelSampler {
 // order and counts the samples no conflict removed (alpha set to the limit).
 std::vector<std::uint32_t> grade_level(const TriangleMesh& mesh, std::vector<Sample>& samples,
                                        const std::vector<std::vector<std::uint32_t>>& samples_in_face,
-                                       std::uint32_t begin, std::uint32_t end, double limit,
+                                       std::uint32_t begin, std::uint32_t end, double limit, bool coarsest,
                                        std::size_t& ungraded) {
   struct Conflict {
     double d;
@@ -338,8 +388,8 @@ std::vector<std::uint32_t> grade_level(const TriangleMesh& mesh, std::vector<Sam
   std::vector<std::uint32_t> new_ids;
   for (std::uint32_t s = 0; s < end; ++s) positions[s] = samples[s].position;
   for (std::uint32_t s = begin; s < end; ++s) new_ids.push_back(s);
-  const bool bounded = std::isfinite(limit);
-  const PointGrid grid(positions, new_ids, bounded ? limit : 1.0);
+  const bool bounded = !coarsest;  // on level 1 every sample is new
+  const PointGrid grid(positions, new_ids, limit);
   const double limit2 = limit * limit;
   // Conflicts are collected in parallel by fixed chunks of a; they are sorted afterwards.
   constexpr std::uint32_t chunk = 256;
@@ -393,7 +443,7 @@ std::vector<std::uint32_t> grade_level(const TriangleMesh& mesh, std::vector<Sam
     if (!removed[s - begin]) {
       samples[s].alpha = limit;
       order.push_back(s);
-      if (std::isfinite(limit)) ++ungraded;
+      if (!coarsest) ++ungraded;
     }
   }
   // Graded insertion order is the reverse of the removal order.
@@ -505,13 +555,16 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
     std::vector<std::uint32_t> graded;
     graded.reserve(samples.size());
     for (std::uint32_t w = 1; w <= n_levels; ++w) {
-      const double limit =
-          w == 1 ? std::numeric_limits<double>::infinity() : result.levels[w - 2].covering_radius;
+      // Level 1 has no previous level to bound the conflicts: pairs farther than four
+      // radii are left unordered, and the samples surviving them get alpha = 4 r_1 (the
+      // prefix they end is conflict-free at that radius) and beta = +inf.
+      const double limit = w == 1 ? 4.0 * result.levels[0].covering_radius : result.levels[w - 2].covering_radius;
       const std::uint32_t begin = level_begin[w - 1];
       const std::uint32_t end = level_begin[w];
       const std::vector<std::uint32_t> order =
-          grade_level(mesh, samples, samples_in_face, begin, end, limit, result.levels[w - 1].ungraded);
-      for (std::uint32_t s = begin; s < end; ++s) samples[s].beta = limit;
+          grade_level(mesh, samples, samples_in_face, begin, end, limit, w == 1, result.levels[w - 1].ungraded);
+      const double beta = w == 1 ? std::numeric_limits<double>::infinity() : limit;
+      for (std::uint32_t s = begin; s < end; ++s) samples[s].beta = beta;
       graded.insert(graded.end(), order.begin(), order.end());
       report_progress(options.progress, "grading", static_cast<double>(w) / n_levels);
     }

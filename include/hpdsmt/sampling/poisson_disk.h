@@ -52,6 +52,7 @@ struct Sample {
   double radius = 0.0;      ///< r of its level
   double alpha = 0.0;       ///< conflict radius of the graded prefix ending with this sample
   double beta = 0.0;        ///< covering radius of that prefix (of level-1; +inf on level 1)
+  // On level 1, alpha is at most 4 r_1: conflicts farther away are not ordered.
 };
 
 struct SamplingLevel {
@@ -60,6 +61,8 @@ struct SamplingLevel {
   std::size_t total = 0;  ///< samples of P_w
   std::size_t added = 0;  ///< new samples of this level
   std::size_t darts = 0;
+  std::size_t rounds = 0;     ///< dart-throwing / refinement rounds
+  std::size_t fragments = 0;  ///< fragments refined over all rounds
   std::size_t rejected_darts = 0;
   std::size_t asymmetric_rejections = 0;  ///< uncovered points whose own neighbourhood held a sample
   std::size_t blocked_fragments = 0;      ///< fragments no sample can take (see covering_radius)
