@@ -5,6 +5,12 @@
 #include <filesystem>
 #include <string>
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/IO/polygon_soup_io.h>
+
+#include <array>
+#include <vector>
+
 #include "hpdsmt/io/mesh_io.h"
 
 namespace {
@@ -33,6 +39,29 @@ void read_bench(benchmark::State& state, const char* name) {
   state.SetBytesProcessed(static_cast<std::int64_t>(fs::file_size(file)) * state.iterations());
 }
 
+// The peer: CGAL 5.5's polygon soup reader on the same file, in the same run.
+void cgal_read_bench(benchmark::State& state, const char* name) {
+  const fs::path file = data_file(name);
+  if (!fs::exists(file)) {
+    state.SkipWithError((std::string("test data missing: ") + file.string()).c_str());
+    return;
+  }
+  using Point = CGAL::Exact_predicates_inexact_constructions_kernel::Point_3;
+  std::size_t polygons = 0;
+  for (auto _ : state) {
+    std::vector<Point> points;
+    std::vector<std::vector<std::size_t>> faces;
+    if (!CGAL::IO::read_polygon_soup(file.string(), points, faces)) {
+      state.SkipWithError("CGAL could not read the file");
+      return;
+    }
+    polygons = faces.size();
+    benchmark::DoNotOptimize(faces.data());
+  }
+  state.counters["polygons"] = static_cast<double>(polygons);
+  state.SetBytesProcessed(static_cast<std::int64_t>(fs::file_size(file)) * state.iterations());
+}
+
 void write_bench(benchmark::State& state, const char* extension) {
   const fs::path file = data_file("bunny00.off");
   if (!fs::exists(file)) {
@@ -54,6 +83,9 @@ BENCHMARK_CAPTURE(read_bench, bunny00_off, "bunny00.off")->Unit(benchmark::kMill
 BENCHMARK_CAPTURE(read_bench, fertility_dual_polygons_off, "fertility-dual-polygons.off")
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(read_bench, spot_obj, "spot.obj")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(cgal_read_bench, bunny00_off, "bunny00.off")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(cgal_read_bench, spot_obj, "spot.obj")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(cgal_read_bench, igea_ply, "igea.ply")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(write_bench, bunny00_ply, "ply")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(write_bench, bunny00_off, "off")->Unit(benchmark::kMillisecond);
 
