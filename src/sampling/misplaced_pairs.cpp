@@ -61,8 +61,10 @@ MisplacedPairs count_misplaced_pairs(const TriangleMesh& mesh, const std::vector
     return it->second;
   };
   const PointGrid near_beta(pos, 2.0 * beta);
-  for (const auto& [p, q] : candidates) {
-    const std::vector<std::uint32_t> fp = faces_of(p);
+  for (const auto& pair : candidates) {
+    const std::uint32_t p = pair.first;  // plain names: lambdas below capture them
+    const std::uint32_t q = pair.second;
+    const std::vector<std::uint32_t>& fp = faces_of(p);  // std::map: references stay valid
     const std::vector<std::uint32_t>& fq = faces_of(q);
     std::vector<std::uint32_t> shared;
     std::set_intersection(fp.begin(), fp.end(), fq.begin(), fq.end(), std::back_inserter(shared));
