@@ -26,7 +26,9 @@ void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << '\n'; }
 
 }  // namespace hpdsmt::cli
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"hpdsmt: hierarchical Poisson disk sampling multi-triangulations of closed surfaces.\n"
                "Adaptive meshes with provably well-shaped triangles and bounded Hausdorff distance."};
   app.set_version_flag("--version", std::string("hpdsmt ") + hpdsmt::version_string);
@@ -48,8 +50,8 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
-    for (auto& [sub, run] : commands) {
-      if (sub->parsed()) return run();
+    for (auto& [sub, runner] : commands) {
+      if (sub->parsed()) return runner();
     }
   } catch (const hpdsmt::Error& e) {
     std::cerr << "hpdsmt: error: " << e.what() << '\n';
@@ -62,4 +64,15 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (...) {
+    std::cerr << "hpdsmt: internal error\n";
+    return 1;
+  }
 }

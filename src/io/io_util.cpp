@@ -17,11 +17,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::size_t kInputBufferSize = std::size_t{1} << 18;
-constexpr std::size_t kOutputBufferSize = std::size_t{1} << 18;
+constexpr std::size_t input_buffer_size = std::size_t{1} << 18;
+constexpr std::size_t output_buffer_size = std::size_t{1} << 18;
 // A longer line is certainly not mesh data; refusing it bounds the memory a hostile file
 // without newlines can make us use.
-constexpr std::size_t kMaxLineLength = std::size_t{1} << 26;
+constexpr std::size_t max_line_length = std::size_t{1} << 26;
 
 std::string error_text(int error_number) {
   return std::generic_category().message(error_number);
@@ -77,27 +77,25 @@ double out_of_range_value(std::string_view t) {
 }  // namespace
 
 std::string quoted_text(std::string_view text) {
-  constexpr std::size_t kMaxShown = 40;
-  static constexpr char kHex[] = "0123456789abcdef";
+  constexpr std::size_t max_shown = 40;
+  static constexpr char hex_digits[] = "0123456789abcdef";
   std::string out = "'";
-  for (std::size_t i = 0; i < text.size() && i < kMaxShown; ++i) {
+  for (std::size_t i = 0; i < text.size() && i < max_shown; ++i) {
     const auto c = static_cast<unsigned char>(text[i]);
     if (c >= 0x20 && c < 0x7f && c != '\\' && c != '\'') {
       out.push_back(static_cast<char>(c));
     } else {
       out += "\\x";
-      out.push_back(kHex[c >> 4]);
-      out.push_back(kHex[c & 15]);
+      out.push_back(hex_digits[c >> 4]);
+      out.push_back(hex_digits[c & 15]);
     }
   }
-  if (text.size() > kMaxShown) out += "...";
+  if (text.size() > max_shown) out += "...";
   out.push_back('\'');
   return out;
 }
 
-void throw_io(std::string message) {
-  throw IoError(std::move(message));
-}
+void throw_io(const std::string& message) { throw IoError(message); }
 
 bool parse_double(std::string_view token, double& value) {
   const char* begin = token.data();
@@ -149,7 +147,7 @@ InputFile::InputFile(const fs::path& path) : path_(path), name_(path.string()) {
   if (ec) fail(str_cat("cannot open: ", ec.message()));
   file_ = std::fopen(path.string().c_str(), "rb");
   if (file_ == nullptr) fail(str_cat("cannot open: ", error_text(errno)));
-  buffer_.resize(kInputBufferSize);
+  buffer_.resize(input_buffer_size);
 }
 
 InputFile::~InputFile() {
@@ -201,7 +199,7 @@ bool InputFile::next_line(std::string_view& line) {
       return true;
     }
     if (available > 0) {
-      if (long_line_.size() + available > kMaxLineLength) fail_line(line_ + 1, "line longer than 64 MiB");
+      if (long_line_.size() + available > max_line_length) fail_line(line_ + 1, "line longer than 64 MiB");
       long_line_.append(begin, available);
       partial = true;
       pos_ = end_;
@@ -291,12 +289,12 @@ OutputFile::OutputFile(fs::path target) : target_(std::move(target)) {
     // No entropy source: the clock and counter still make collisions unlikely, and "wbx"
     // below refuses to reuse an existing name anyway.
   }
-  static constexpr char kHex[] = "0123456789abcdef";
+  static constexpr char hex_digits[] = "0123456789abcdef";
   for (int attempt = 0; attempt < 32 && file_ == nullptr; ++attempt) {
     std::uint64_t tag = seed + 0x9E3779B97F4A7C15ull * (counter.fetch_add(1) + 1);
     tag ^= tag >> 29;
     std::string suffix = ".tmp-";
-    for (int i = 0; i < 8; ++i) suffix.push_back(kHex[(tag >> (4 * i)) & 15]);
+    for (int i = 0; i < 8; ++i) suffix.push_back(hex_digits[(tag >> (4 * i)) & 15]);
     temp_ = target_;
     temp_ += suffix;
     // "x": never truncate a file that happens to have the name.
@@ -311,7 +309,7 @@ OutputFile::OutputFile(fs::path target) : target_(std::move(target)) {
     temp_.clear();
     fail("cannot create the temporary file next to it", EEXIST);
   }
-  buffer_.resize(kOutputBufferSize);
+  buffer_.resize(output_buffer_size);
 }
 
 OutputFile::~OutputFile() {

@@ -58,7 +58,7 @@ std::string str_cat(const Parts&... parts) {
 std::string quoted_text(std::string_view text);
 
 /// Throws IoError(message).
-[[noreturn]] void throw_io(std::string message);
+[[noreturn]] void throw_io(const std::string& message);
 
 // ---------------------------------------------------------------------------------------------
 // Numbers.

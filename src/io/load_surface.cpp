@@ -10,7 +10,7 @@ LoadedSurface load_closed_surface(const std::filesystem::path& file) {
   TopologyReport topology = analyze_topology(soup);
   require_closed_manifold(topology, file.string());
   const std::size_t dropped = remove_isolated_vertices(soup);
-  return {TriangleMesh::from_soup(soup), std::move(topology), dropped};
+  return {TriangleMesh::from_soup(soup), topology, dropped};
 }
 
 }  // namespace hpdsmt

@@ -65,8 +65,8 @@ FileFormat sniff(InputFile& in) {
   if (io_detail::iequals(word, "solid")) return FileFormat::stl;
   const FileFormat by_extension = format_from_extension(in.path());
   if (by_extension != FileFormat::unknown) return by_extension;
-  static constexpr std::string_view kObjWords[] = {"v", "vt", "vn", "f", "o", "g", "s", "mtllib", "usemtl"};
-  for (std::string_view w : kObjWords) {
+  static constexpr std::string_view obj_words[] = {"v", "vt", "vn", "f", "o", "g", "s", "mtllib", "usemtl"};
+  for (std::string_view w : obj_words) {
     if (word == w) return FileFormat::obj;
   }
   return FileFormat::unknown;

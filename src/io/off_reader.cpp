@@ -241,7 +241,7 @@ TriangleSoup read_binary(InputFile& in, const OffKeyword& keyword, ReadReport* r
     }
     double c[4] = {0.0, 0.0, 0.0, 1.0};
     for (int k = 0; k < (keyword.homogeneous ? 4 : 3); ++k) {
-      c[k] = load<float>(record.data() + 4 * k, true);
+      c[k] = load<float>(record.data() + static_cast<std::ptrdiff_t>(4) * k, true);
       if (!std::isfinite(c[k])) {
         in.fail_byte(offset + 4 * static_cast<std::uint64_t>(k),
                      str_cat("vertex ", i, ": coordinate ", c[k], " is not a finite number"));

@@ -18,14 +18,14 @@ bool parse_type(std::string_view name, PlyType& type) {
     std::string_view name;
     PlyType type;
   };
-  static constexpr Entry kTypes[] = {
+  static constexpr Entry ply_types[] = {
       {"char", PlyType::int8},      {"int8", PlyType::int8},       {"uchar", PlyType::uint8},
       {"uint8", PlyType::uint8},    {"short", PlyType::int16},     {"int16", PlyType::int16},
       {"ushort", PlyType::uint16},  {"uint16", PlyType::uint16},   {"int", PlyType::int32},
       {"int32", PlyType::int32},    {"uint", PlyType::uint32},     {"uint32", PlyType::uint32},
       {"float", PlyType::float32},  {"float32", PlyType::float32}, {"double", PlyType::float64},
       {"float64", PlyType::float64}};
-  for (const Entry& e : kTypes) {
+  for (const Entry& e : ply_types) {
     if (e.name == name) {
       type = e.type;
       return true;
@@ -244,19 +244,19 @@ void check_header(InputFile& in, Header& header, std::uint64_t& vertex_count) {
   for (Element& e : header.elements) {
     if (e.kind == Kind::vertex) {
       vertex = &e;
-      static constexpr std::string_view kAxes[3] = {"x", "y", "z"};
+      static constexpr std::string_view axes[3] = {"x", "y", "z"};
       for (int axis = 0; axis < 3; ++axis) {
         Property* found = nullptr;
         for (Property& p : e.properties) {
-          if (p.name == kAxes[axis]) {
+          if (p.name == axes[axis]) {
             found = &p;
             break;
           }
         }
         if (found == nullptr)
-          in.fail_line(e.line, str_cat("element 'vertex' has no property '", kAxes[axis], "'"));
+          in.fail_line(e.line, str_cat("element 'vertex' has no property '", axes[axis], "'"));
         if (found->is_list)
-          in.fail_line(e.line, str_cat("property '", kAxes[axis], "' of element 'vertex' is a list"));
+          in.fail_line(e.line, str_cat("property '", axes[axis], "' of element 'vertex' is a list"));
         found->axis = axis;
       }
     } else if (e.kind == Kind::face || e.kind == Kind::tristrips) {
@@ -483,9 +483,9 @@ void read_binary_element(InputFile& in, const Element& e, bool big, ElementSink&
       }
       sink.expect_items(length);
       // In chunks: a strip can hold most of the file.
-      constexpr std::uint64_t kChunk = 4096;
+      constexpr std::uint64_t chunk_size = 4096;
       for (std::uint64_t done = 0; done < length;) {
-        const std::uint64_t k = std::min(kChunk, length - done);
+        const std::uint64_t k = std::min(chunk_size, length - done);
         const std::uint64_t chunk_offset = in.offset();
         items.resize(k * item_size);
         if (!in.read(items.data(), items.size())) fail_truncated(in, e, r, offset, true);

@@ -15,7 +15,7 @@ namespace {
 // hash container can leak into the result.
 class PointWelder {
  public:
-  explicit PointWelder(std::vector<Vec3>& points) : points_(points) { slots_.assign(1024, kEmpty); }
+  explicit PointWelder(std::vector<Vec3>& points) : points_(points) { slots_.assign(1024, empty_vertex); }
 
   // The index of p, appending it when new; false when there is no room for another index.
   bool index_of(const Vec3& p, std::uint32_t& index) {
@@ -23,7 +23,7 @@ class PointWelder {
     std::size_t slot = hash(p) & (slots_.size() - 1);
     for (;;) {
       const std::uint32_t s = slots_[slot];
-      if (s == kEmpty) {
+      if (s == empty_vertex) {
         if (points_.size() >= max_vertices) return false;
         index = static_cast<std::uint32_t>(points_.size());
         slots_[slot] = index;
@@ -39,7 +39,7 @@ class PointWelder {
   }
 
  private:
-  static constexpr std::uint32_t kEmpty = 0xFFFFFFFFu;
+  static constexpr std::uint32_t empty_vertex = 0xFFFFFFFFu;
 
   static std::uint64_t bits(double v) {
     v += 0.0;  // -0.0 becomes +0.0, so both hash alike
@@ -57,11 +57,11 @@ class PointWelder {
     return static_cast<std::size_t>(h);
   }
   void grow() {
-    slots_.assign(slots_.size() * 2, kEmpty);
+    slots_.assign(slots_.size() * 2, empty_vertex);
     const std::size_t mask = slots_.size() - 1;
     for (std::uint32_t i = 0; i < points_.size(); ++i) {
       std::size_t slot = hash(points_[i]) & mask;
-      while (slots_[slot] != kEmpty) slot = (slot + 1) & mask;
+      while (slots_[slot] != empty_vertex) slot = (slot + 1) & mask;
       slots_[slot] = i;
     }
   }
@@ -85,7 +85,8 @@ TriangleSoup read_binary(InputFile& in, std::uint64_t count, ReadReport* report)
     for (int k = 0; k < 3; ++k) {
       Vec3 p;
       for (int axis = 0; axis < 3; ++axis) {
-        const std::size_t at = static_cast<std::size_t>(12 + 12 * k + 4 * axis);
+        const std::size_t at =
+            std::size_t{12} + std::size_t{12} * static_cast<std::size_t>(k) + std::size_t{4} * static_cast<std::size_t>(axis);
         const double value = load<float>(record + at, false);
         if (!std::isfinite(value)) {
           in.fail_byte(offset + at, str_cat("triangle ", t, ": vertex ", k, ": coordinate ", "xyz"[axis],
