@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hpdsmt/mesh/sqrt3_subdivision.h"
+
+#include <cstdint>
+#include <string>
+#include <utility>
+
+#include "hpdsmt/mesh/exceptions.h"
+
+namespace hpdsmt {
+namespace {
+
+// Splits `faces` (all distinct and in range), then flips the old edges with both sides in
+// `faces`. `refined[f]` says whether old face f is in `faces`.
+Sqrt3Result refine_faces(TriangleMesh& mesh, const std::vector<Face>& faces,
+                         const std::vector<bool>& refined) {
+  const std::uint32_t old_vertices = mesh.n_vertices();
+
+  // Decide the flips before splitting: split reuses a face's index for only one of its thirds,
+  // so afterwards the faces on both sides of an old edge no longer name the old faces.
+  std::vector<Edge> to_flip;
+  for (Edge e : mesh.edges()) {
+    const Face f0 = mesh.face(TriangleMesh::halfedge(e, 0));
+    const Face f1 = mesh.face(TriangleMesh::halfedge(e, 1));
+    if (f0.is_valid() && f1.is_valid() && refined[f0.idx] && refined[f1.idx]) to_flip.push_back(e);
+  }
+
+  Sqrt3Result result;
+  result.new_vertices.reserve(faces.size());
+  result.vertex_face = faces;
+  for (Face f : faces) result.new_vertices.push_back(mesh.split(f, face_centroid(mesh, f)));
+
+  // Split keeps the old edges' indices and appends the new ones, and flip keeps them too.
+  for (Edge e : to_flip) {
+    // After the splits both sides of an old edge are thirds whose apex is a new centroid, so
+    // a flip only fails where the two centroids are already joined: two old faces sharing
+    // two edges, a degenerate input.
+    if (mesh.is_flip_ok(e)) {
+      mesh.flip(e);
+      ++result.flipped_edges;
+    } else {
+      ++result.unflipped_edges;
+    }
+  }
+
+  // Parents: a face's new vertices name the old faces it overlaps (see the header).
+  result.parent_faces.resize(mesh.n_faces(), {Face(), Face()});
+  for (Face f : mesh.faces()) {
+    std::array<Face, 2>& parents = result.parent_faces[f.idx];
+    unsigned n = 0;
+    for (Vertex v : mesh.vertices(f)) {
+      if (v.idx >= old_vertices && n < 2) parents[n++] = result.vertex_face[v.idx - old_vertices];
+    }
+    if (n == 0) parents[0] = f;  // unrefined: it kept its index
+    if (n == 2 && parents[1] < parents[0]) std::swap(parents[0], parents[1]);
+  }
+  return result;
+}
+
+}  // namespace
+
+Sqrt3Result sqrt3_subdivide(TriangleMesh& mesh) {
+  std::vector<Face> faces;
+  faces.reserve(mesh.n_faces());
+  for (Face f : mesh.faces()) faces.push_back(f);
+  const std::vector<bool> refined(mesh.n_faces(), true);
+  return refine_faces(mesh, faces, refined);
+}
+
+Sqrt3Result sqrt3_refine(TriangleMesh& mesh, const std::vector<Face>& faces) {
+  std::vector<bool> refined(mesh.n_faces(), false);
+  for (Face f : faces) {
+    if (!f.is_valid() || f.idx >= mesh.n_faces()) {
+      throw InvalidArgument("sqrt3_refine: face " + std::to_string(f.idx) + " is out of range (the mesh has " +
+                            std::to_string(mesh.n_faces()) + " faces)");
+    }
+    if (refined[f.idx]) throw InvalidArgument("sqrt3_refine: face " + std::to_string(f.idx) + " is listed twice");
+    refined[f.idx] = true;
+  }
+  return refine_faces(mesh, faces, refined);
+}
+
+}  // namespace hpdsmt
