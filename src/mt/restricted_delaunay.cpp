@@ -1,0 +1,242 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hpdsmt/mt/restricted_delaunay.h"
+
+// GCC 12 reports a false "potential null pointer dereference" inside CGAL's TDS once
+// inlined here (-Wnull-dereference is a project warning); silence it for CGAL's code only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wnull-dereference"
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Cartesian_converter.h>
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Delaunay_triangulation_cell_base_3.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_cell_base_with_info_3.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
+#pragma GCC diagnostic pop
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <string>
+#include <utility>
+
+#include "hpdsmt/mesh/exceptions.h"
+
+namespace hpdsmt {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+using ExactKernel = CGAL::Exact_predicates_exact_constructions_kernel;
+using ToExact = CGAL::Cartesian_converter<Kernel, ExactKernel>;
+// Vertex info: the index of the point (the first of its coincident copies).
+// Cell info: the index of the cell's circumcenter (finite cells only).
+using VertexBase = CGAL::Triangulation_vertex_base_with_info_3<std::uint32_t, Kernel>;
+using CellBase = CGAL::Triangulation_cell_base_with_info_3<std::uint32_t, Kernel,
+                                                            CGAL::Delaunay_triangulation_cell_base_3<Kernel>>;
+using Tds = CGAL::Triangulation_data_structure_3<VertexBase, CellBase>;
+using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
+
+using SurfaceTriangles = std::vector<Kernel::Triangle_3>;
+using Primitive = CGAL::AABB_triangle_primitive<Kernel, SurfaceTriangles::const_iterator>;
+using AabbTraits = CGAL::AABB_traits<Kernel, Primitive>;
+using AabbTree = CGAL::AABB_tree<AabbTraits>;
+
+constexpr std::uint32_t no_index = std::numeric_limits<std::uint32_t>::max();
+
+bool lex_less(const Vec3& a, const Vec3& b) {
+  if (a.x != b.x) return a.x < b.x;
+  if (a.y != b.y) return a.y < b.y;
+  return a.z < b.z;
+}
+
+Vec3 to_vec3(const Point& p) { return {p.x(), p.y(), p.z()}; }
+Point to_point(const Vec3& p) { return {p.x, p.y, p.z}; }
+
+// Circumcenter of the tetrahedron q (corners in lexicographic order, so the result does not
+// depend on the cell's vertex order). Same rule as sampling/local_feature_size.cpp: flat
+// cells, common on surface samples (nearly cospherical neighbours), get wildly wrong
+// double-precision centres, so below the threshold they are constructed exactly (lazily).
+Vec3 circumcenter(const std::array<Vec3, 4>& q, const ToExact& to_exact) {
+  const Vec3 a = q[1] - q[0];
+  const Vec3 b = q[2] - q[0];
+  const Vec3 c = q[3] - q[0];
+  const Vec3 bc = cross(b, c);
+  const Vec3 ca = cross(c, a);
+  const Vec3 ab = cross(a, b);
+  const double det = dot(a, bc);
+  if (std::abs(det) > 1e-6 * norm(a) * norm(b) * norm(c)) {
+    return q[0] + (squared_norm(a) * bc + squared_norm(b) * ca + squared_norm(c) * ab) / (2.0 * det);
+  }
+  const ExactKernel::Point_3 e = CGAL::circumcenter(to_exact(to_point(q[0])), to_exact(to_point(q[1])),
+                                                    to_exact(to_point(q[2])), to_exact(to_point(q[3])));
+  return {CGAL::to_double(e.x()), CGAL::to_double(e.y()), CGAL::to_double(e.z())};
+}
+
+// Indices of the first point of every group of coincident points, in lexicographic order of
+// position; `duplicates` receives how many points were left out.
+std::vector<std::uint32_t> distinct_points(const std::vector<Vec3>& points, std::size_t& duplicates) {
+  std::vector<std::uint32_t> order(points.size());
+  std::iota(order.begin(), order.end(), 0U);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return lex_less(points[a], points[b]); });
+  std::vector<std::uint32_t> firsts;
+  firsts.reserve(order.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    if (i == 0 || lex_less(points[order[i - 1]], points[order[i]])) firsts.push_back(order[i]);
+  }
+  duplicates = points.size() - firsts.size();
+  return firsts;
+}
+
+// The triangle rotated so that its smallest index comes first (orientation kept).
+Triangle canonical_rotation(const Triangle& t) {
+  if (t[1] < t[0] && t[1] < t[2]) return {t[1], t[2], t[0]};
+  if (t[2] < t[0] && t[2] < t[1]) return {t[2], t[0], t[1]};
+  return t;
+}
+
+Triangle sorted_triple(Triangle t) {
+  std::sort(t.begin(), t.end());
+  return t;
+}
+
+}  // namespace
+
+RestrictedDelaunayResult restricted_delaunay(const TriangleMesh& surface, const std::vector<Vec3>& points,
+                                             const RestrictedDelaunayOptions& /*options*/) {
+  const auto start = std::chrono::steady_clock::now();
+  if (surface.n_faces() == 0) throw InvalidArgument("restricted_delaunay: the surface has no face");
+  if (points.size() >= no_index) {
+    throw InvalidArgument("restricted_delaunay: " + std::to_string(points.size()) + " points is too many");
+  }
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!is_finite(points[i])) {
+      throw InvalidArgument("restricted_delaunay: point " + std::to_string(i) + " has a non-finite coordinate");
+    }
+  }
+
+  RestrictedDelaunayResult result;
+  result.triangulation.points = points;
+  result.surface_euler_characteristic = analyze_topology(surface.to_soup()).euler_characteristic;
+
+  const std::vector<std::uint32_t> sites_index = distinct_points(points, result.duplicate_points);
+  Delaunay dt;
+  if (sites_index.size() >= 4) {
+    std::vector<std::pair<Point, std::uint32_t>> sites;
+    sites.reserve(sites_index.size());
+    for (const std::uint32_t i : sites_index) sites.emplace_back(to_point(points[i]), i);
+    dt.insert(sites.begin(), sites.end());  // spatially sorted with a fixed seed
+  }
+
+  if (dt.dimension() == 3) {
+    // The surface triangles, in face order, so a primitive's offset is its Face index.
+    SurfaceTriangles triangles;
+    triangles.reserve(surface.n_faces());
+    for (const Face f : surface.faces()) {
+      const auto [a, b, c] = surface.vertices(f);
+      triangles.emplace_back(to_point(surface.position(a)), to_point(surface.position(b)),
+                             to_point(surface.position(c)));
+    }
+    AabbTree tree(triangles.begin(), triangles.end());
+    tree.build();
+
+    // Voronoi vertices: one circumcenter per finite cell.
+    const ToExact to_exact;
+    std::vector<Vec3> centers;
+    centers.reserve(dt.number_of_finite_cells());
+    for (const Delaunay::Cell_handle c : dt.all_cell_handles()) {
+      if (dt.is_infinite(c)) {
+        c->info() = no_index;
+        continue;
+      }
+      std::array<Vec3, 4> q;
+      for (int k = 0; k < 4; ++k) q[static_cast<std::size_t>(k)] = to_vec3(c->vertex(k)->point());
+      std::sort(q.begin(), q.end(), lex_less);
+      c->info() = static_cast<std::uint32_t>(centers.size());
+      centers.push_back(circumcenter(q, to_exact));
+    }
+
+    std::vector<Triangle>& out = result.triangulation.triangles;
+    for (const Delaunay::Facet& facet : dt.finite_facets()) {
+      // Make `cell` finite; `other` is the cell on the other side (maybe infinite).
+      Delaunay::Cell_handle cell = facet.first;
+      int opposite = facet.second;
+      if (dt.is_infinite(cell)) {
+        const Delaunay::Facet m = dt.mirror_facet(facet);
+        cell = m.first;
+        opposite = m.second;
+      }
+      const Delaunay::Cell_handle other = cell->neighbor(opposite);
+      std::array<Point, 3> corner;
+      Triangle tri{};
+      for (int k = 0, m = 0; k < 4; ++k) {
+        if (k == opposite) continue;
+        corner[static_cast<std::size_t>(m)] = cell->vertex(k)->point();
+        tri[static_cast<std::size_t>(m)] = cell->vertex(k)->info();
+        ++m;
+      }
+      const Point apex = cell->vertex(opposite)->point();
+      ++result.dual_edges_tested;
+
+      // The dual edge as a ray (source, direction); for a segment also its end.
+      Vec3 source = centers[cell->info()];
+      Vec3 direction;
+      bool segment = !dt.is_infinite(other);
+      Vec3 end;
+      if (segment) {
+        end = centers[other->info()];
+        if (lex_less(end, source)) std::swap(source, end);  // order-free choice of the first end
+        direction = end - source;
+        if (!(squared_norm(direction) > 0.0)) {
+          ++result.degenerate_dual_edges;
+          continue;
+        }
+      } else {
+        // Away from the finite cell: exact side test on the facet's plane.
+        direction = to_vec3(CGAL::ORIGIN + CGAL::cross_product(corner[1] - corner[0], corner[2] - corner[0]));
+        if (CGAL::orientation(corner[0], corner[1], corner[2], apex) == CGAL::POSITIVE) direction = -direction;
+      }
+      const Kernel::Ray_3 ray(to_point(source), Kernel::Vector_3(direction.x, direction.y, direction.z));
+      const bool hit = segment ? tree.do_intersect(Kernel::Segment_3(to_point(source), to_point(end)))
+                               : tree.do_intersect(ray);
+      if (!hit) continue;
+      ++result.restricted_triangles;
+
+      // The first surface triangle along the dual edge (for a segment the first along the
+      // ray through it lies on the segment, since the segment meets the surface).
+      Vec3 surface_normal;
+      if (const auto first = tree.first_intersection(ray)) {
+        const auto face_index = static_cast<std::uint32_t>(first->second - triangles.cbegin());
+        surface_normal = face_normal(surface, Face(face_index));
+      } else if (const auto any = tree.any_intersected_primitive(ray)) {  // guard only
+        surface_normal = face_normal(surface, Face(static_cast<std::uint32_t>(*any - triangles.cbegin())));
+      }
+      const Vec3 a = to_vec3(corner[0]);
+      const Vec3 normal = cross(to_vec3(corner[1]) - a, to_vec3(corner[2]) - a);
+      if (dot(normal, surface_normal) < 0.0) std::swap(tri[1], tri[2]);
+      out.push_back(canonical_rotation(tri));
+    }
+    std::sort(out.begin(), out.end(), [](const Triangle& x, const Triangle& y) {
+      const Triangle sx = sorted_triple(x);
+      const Triangle sy = sorted_triple(y);
+      return sx != sy ? sx < sy : x < y;
+    });
+  }
+
+  result.topology = analyze_topology(result.triangulation);
+  const TopologyReport& t = result.topology;
+  result.homeomorphic_candidate = t.is_closed_connected_oriented_manifold() && t.isolated_vertices == 0 &&
+                                  t.euler_characteristic == result.surface_euler_characteristic;
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace hpdsmt
