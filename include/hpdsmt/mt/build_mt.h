@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// MT construction (§4.3, §6.2, §6.4 of the paper): the initial triangulation T_0 = RDT(P_h),
+// the dense mesh M_d (two sqrt3 steps of T_0) with a discrete LRVD by region growing, and
+// Algorithm 1, which removes the graded samples from the finest to the coarsest and records
+// every accepted removal as a local modification of the multi-triangulation.
+//
+// EXPERIMENTAL: the first cut of issue 4. Cluster refinement (§6.4.1) is not done: a removal
+// whose new triangles would break the shape bound of the ratio is refused instead (the vertex
+// stays, as a conflicting vertex of Fig. 6 does), so every triangle of the MT keeps the bound.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "hpdsmt/mesh/triangle_mesh.h"
+#include "hpdsmt/mt/multi_triangulation.h"
+#include "hpdsmt/sampling/poisson_disk.h"
+#include "hpdsmt/util/progress.h"
+
+namespace hpdsmt {
+
+struct BuildOptions {
+  /// Refuse a removal whose new triangles have an aspect ratio above the bound of the ratio
+  /// (Proposition 4); off keeps the paper's plain Algorithm 1.
+  bool enforce_shape_bound = true;
+  ProgressCallback progress;
+};
+
+struct BuildStats {
+  std::size_t samples = 0;
+  std::size_t dense_vertices = 0;
+  std::size_t dense_triangles = 0;
+  std::size_t removed = 0;
+  std::size_t kept_mismatch = 0;     ///< cond_1 failed: C and D_w differ around p_w
+  std::size_t kept_topology = 0;     ///< cond_2 failed: a neighbour would lose the disk property
+  std::size_t kept_not_disk = 0;     ///< the new triangles do not fill the hole (LM1)
+  std::size_t kept_shape = 0;        ///< a new triangle would break the shape bound
+  std::size_t root_triangles = 0;
+  std::size_t drain_triangles = 0;
+  double seconds_initial = 0.0;
+  double seconds_dense = 0.0;
+  double seconds_decimation = 0.0;
+};
+
+struct BuildResult {
+  MultiTriangulation mt;
+  BuildStats stats;
+};
+
+/// `sampling` must come from sample_hierarchy on the same mesh. Throws TopologyError when
+/// RDT(P_h) is not homeomorphic to the input (topology recovery, §6.2, is not done yet).
+[[nodiscard]] BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling,
+                                   const BuildOptions& options = {});
+
+/// Checks the DAG invariants: arcs go from lower to higher node ids (acyclic), every triangle
+/// has creator < destroyer, the triangles of each node's floor and of its own form
+/// minimally compatible modifications (LM1: same boundary; LM2: no common triangle) and no
+/// triangle is created twice (non-redundant). Returns an empty string when all hold.
+[[nodiscard]] std::string check_mt(const MultiTriangulation& mt);
+
+/// The triangles alive after applying nodes [0, k) (k = 1: the root mesh; all but the drain:
+/// the drain mesh), as a soup over the MT samples.
+[[nodiscard]] TriangleSoup mt_front_mesh(const MultiTriangulation& mt, std::uint32_t applied_nodes);
+
+}  // namespace hpdsmt

@@ -1,0 +1,390 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hpdsmt/mt/build_mt.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <queue>
+#include <sstream>
+#include <tuple>
+#include <unordered_map>
+
+#include "hpdsmt/mesh/exceptions.h"
+#include "hpdsmt/mesh/sqrt3_subdivision.h"
+#include "hpdsmt/metrics/quality_bounds.h"
+#include "hpdsmt/metrics/triangle_quality.h"
+#include "hpdsmt/mt/restricted_delaunay.h"
+
+namespace hpdsmt {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+constexpr std::uint32_t none = MultiTriangulation::invalid;
+
+using Tri = std::array<std::uint32_t, 3>;
+
+// Rotation with the smallest index first: one key per oriented triangle.
+Tri canonical(Tri t) {
+  while (t[0] > t[1] || t[0] > t[2]) t = {t[1], t[2], t[0]};
+  return t;
+}
+
+std::uint64_t key(const Tri& t) {
+  return (static_cast<std::uint64_t>(t[0]) << 42) | (static_cast<std::uint64_t>(t[1]) << 21) | t[2];
+}
+
+// The current combination C: alive triangles, their lookup and per-sample incidence.
+class Combination {
+ public:
+  explicit Combination(std::size_t n_samples) : incident_(n_samples) {}
+
+  std::uint32_t add(MultiTriangulation& mt, const Tri& t, std::uint32_t creator) {
+    const auto id = static_cast<std::uint32_t>(mt.triangles.size());
+    mt.triangles.push_back({t, creator, none});
+    alive_.emplace(key(t), id);
+    for (std::uint32_t v : t) incident_[v].push_back(id);
+    return id;
+  }
+
+  void remove(MultiTriangulation& mt, std::uint32_t id, std::uint32_t destroyer) {
+    MtTriangle& tri = mt.triangles[id];
+    tri.destroyer = destroyer;
+    alive_.erase(key(tri.vertices));
+    for (std::uint32_t v : tri.vertices) {
+      auto& list = incident_[v];
+      list.erase(std::find(list.begin(), list.end(), id));
+    }
+  }
+
+  [[nodiscard]] bool contains(const Tri& t) const { return alive_.count(key(t)) != 0; }
+  [[nodiscard]] const std::vector<std::uint32_t>& incident(std::uint32_t v) const { return incident_[v]; }
+
+ private:
+  std::unordered_map<std::uint64_t, std::uint32_t> alive_;  // lookups only: never iterated
+  std::vector<std::vector<std::uint32_t>> incident_;
+};
+
+// The discrete LRVD on the dense mesh: each dense vertex carries the index of its proxy.
+class Clustering {
+ public:
+  Clustering(const TriangleMesh& dense, std::uint32_t n_proxies)
+      : dense_(dense), label_(dense.n_vertices(), none), members_(n_proxies) {
+    std::vector<Seed> seeds;
+    for (std::uint32_t p = 0; p < n_proxies; ++p) seeds.push_back({0.0, p, p});
+    grow(seeds);
+  }
+
+  [[nodiscard]] std::uint32_t label(std::uint32_t v) const { return label_[v]; }
+  [[nodiscard]] const std::vector<std::uint32_t>& members(std::uint32_t p) const { return members_[p]; }
+
+  /// Removes proxy p: its vertices go to the neighbouring clusters by region growing.
+  /// Returns the vertices that changed.
+  std::vector<std::uint32_t> remove(std::uint32_t p) {
+    std::vector<std::uint32_t> moved = std::move(members_[p]);
+    members_[p].clear();
+    for (std::uint32_t v : moved) label_[v] = none;
+    std::vector<Seed> seeds;
+    for (std::uint32_t v : moved) {
+      for (Vertex u : dense_.one_ring(Vertex(v))) {
+        const std::uint32_t l = label_[u.idx];
+        if (l != none) seeds.push_back({distance(dense_.position(Vertex(l)), dense_.position(Vertex(v))), v, l});
+      }
+    }
+    grow(seeds);
+    return moved;
+  }
+
+ private:
+  struct Seed {
+    double d;
+    std::uint32_t vertex, proxy;
+    bool operator>(const Seed& o) const { return std::tie(d, vertex, proxy) > std::tie(o.d, o.vertex, o.proxy); }
+  };
+
+  // §6.4.1: pop the nearest (vertex, proxy) pair; an unassigned vertex joins that proxy
+  // and pushes its unassigned neighbours, measured to the same proxy. Ties by index.
+  void grow(std::vector<Seed>& seeds) {
+    std::priority_queue<Seed, std::vector<Seed>, std::greater<>> heap(std::greater<>(), std::move(seeds));
+    while (!heap.empty()) {
+      const Seed s = heap.top();
+      heap.pop();
+      if (label_[s.vertex] != none) continue;
+      label_[s.vertex] = s.proxy;
+      members_[s.proxy].push_back(s.vertex);
+      const Vec3& proxy = dense_.position(Vertex(s.proxy));
+      for (Vertex u : dense_.one_ring(Vertex(s.vertex))) {
+        if (label_[u.idx] == none) heap.push({distance(proxy, dense_.position(u)), u.idx, s.proxy});
+      }
+    }
+  }
+
+  const TriangleMesh& dense_;
+  std::vector<std::uint32_t> label_;
+  std::vector<std::vector<std::uint32_t>> members_;
+};
+
+// Delaunay triangles read from the dense faces around the given vertices (Fig. 7): a face
+// whose three vertices have three different proxies is the triangle of those proxies.
+std::vector<Tri> delaunay_triangles_near(const TriangleMesh& dense, const Clustering& c,
+                                         const std::vector<std::uint32_t>& vertices) {
+  std::vector<Tri> out;
+  for (std::uint32_t v : vertices) {
+    for (Face f : dense.incident_faces(Vertex(v))) {
+      const auto fv = dense.vertices(f);
+      const Tri t{c.label(fv[0].idx), c.label(fv[1].idx), c.label(fv[2].idx)};
+      if (t[0] != t[1] && t[1] != t[2] && t[0] != t[2]) out.push_back(canonical(t));
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+// Directed boundary edges of a triangle set: edges whose reverse is not in the set.
+std::vector<std::pair<std::uint32_t, std::uint32_t>> boundary_edges(const std::vector<Tri>& tris) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> count;
+  for (const Tri& t : tris) {
+    for (int i = 0; i < 3; ++i) ++count[{t[i], t[(i + 1) % 3]}];
+  }
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+  for (const auto& [e, n] : count) {
+    if (n != 1) return {{none, none}};  // an edge used twice in one direction: not a surface
+    if (count.find({e.second, e.first}) == count.end()) out.push_back(e);
+  }
+  return out;
+}
+
+// TOPODISKPROPERTY (§6.4.4) for p_l: every edge at p_l of a triangle in (F_l - F_w) u NF_l
+// is adjacent to exactly two triangles of that set.
+bool topological_disk_property(std::uint32_t pl, const std::vector<Tri>& kept, const std::vector<Tri>& added) {
+  std::map<std::uint32_t, int> edge_count;  // other endpoint -> triangles
+  const auto count = [&](const Tri& t) {
+    for (int i = 0; i < 3; ++i) {
+      if (t[i] == pl) {
+        ++edge_count[t[(i + 1) % 3]];
+        ++edge_count[t[(i + 2) % 3]];
+      }
+    }
+  };
+  for (const Tri& t : kept) count(t);
+  for (const Tri& t : added) count(t);
+  return std::all_of(edge_count.begin(), edge_count.end(), [](const auto& e) { return e.second == 2; });
+}
+
+}  // namespace
+
+BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, const BuildOptions& options) {
+  BuildResult result;
+  MultiTriangulation& mt = result.mt;
+  BuildStats& stats = result.stats;
+  const auto n = static_cast<std::uint32_t>(sampling.samples.size());
+  if (n < 4) throw InvalidArgument("build_mt: at least four samples are needed");
+  stats.samples = n;
+  for (const Sample& s : sampling.samples) {
+    mt.samples.push_back({s.position, s.where.face, s.where.u, s.where.v, s.level, s.radius, s.alpha, s.beta});
+  }
+
+  // T_0 = RDT(P_h) (§6.2).
+  auto t0 = Clock::now();
+  report_progress(options.progress, "initial mesh", 0.0);
+  std::vector<Vec3> points;
+  points.reserve(n);
+  for (const Sample& s : sampling.samples) points.push_back(s.position);
+  const RestrictedDelaunayResult rdt = restricted_delaunay(input, points);
+  if (!rdt.homeomorphic_candidate) {
+    std::ostringstream msg;
+    msg << "the restricted Delaunay triangulation of the finest level (" << n << " samples) is not homeomorphic to "
+        << "the input (" << rdt.topology.boundary_edges << " boundary edges, " << rdt.topology.non_manifold_edges
+        << " non-manifold edges, Euler characteristic " << rdt.topology.euler_characteristic
+        << "); topology recovery (§6.2) is not implemented yet: try a smaller --finest-radius";
+    throw TopologyError(msg.str());
+  }
+  stats.seconds_initial = seconds_since(t0);
+
+  // M_d: two sqrt3 steps of T_0; the first n vertices are the samples (§6.4.2).
+  t0 = Clock::now();
+  report_progress(options.progress, "dense mesh", 0.0);
+  TriangleMesh dense = TriangleMesh::from_soup(rdt.triangulation);
+  (void)sqrt3_subdivide(dense);
+  (void)sqrt3_subdivide(dense);
+  stats.dense_vertices = dense.n_vertices();
+  stats.dense_triangles = dense.n_faces();
+  Clustering clusters(dense, n);
+  stats.seconds_dense = seconds_since(t0);
+
+  // Root node and T_0.
+  t0 = Clock::now();
+  mt.nodes.push_back({none, 0, 0.0, 0.0, 0.0});
+  Combination current(n);
+  for (const Triangle& t : rdt.triangulation.triangles) current.add(mt, canonical({t[0], t[1], t[2]}), 0);
+  stats.root_triangles = mt.triangles.size();
+
+  const double bound = aspect_ratio_bound(sampling.ratio) * (1.0 + 1e-9);
+  const double min_angle = min_angle_bound_degrees(sampling.ratio);
+  const double max_angle = max_angle_bound_degrees(sampling.ratio);
+  // Algorithm 1: w = h down to 2, p_w = graded sample w - 1 (0-based).
+  for (std::uint32_t w = n - 1; w >= 1; --w) {
+    if ((n - 1 - w) % 256 == 0) report_progress(options.progress, "decimation", static_cast<double>(n - 1 - w) / n);
+    // St(p_w, D_w), read before the clusters change.
+    std::vector<std::uint32_t> region = clusters.members(w);
+    std::vector<Tri> star_d;
+    for (const Tri& t : delaunay_triangles_near(dense, clusters, region)) {
+      if (t[0] == w || t[1] == w || t[2] == w) star_d.push_back(t);
+    }
+    std::vector<Tri> star_c;
+    for (std::uint32_t id : current.incident(w)) star_c.push_back(mt.triangles[id].vertices);
+    std::sort(star_c.begin(), star_c.end());
+
+    // D_{w-1}: the clustering always moves on (§6.4.3), whether C follows or not.
+    const std::vector<std::uint32_t> moved = clusters.remove(w);
+    if (star_d != star_c || star_c.empty()) {
+      ++stats.kept_mismatch;
+      continue;
+    }
+    // T_j = Cl(D_{w-1} - D_w): the Delaunay triangles around the old cell not yet in C.
+    std::vector<Tri> added;
+    for (const Tri& t : delaunay_triangles_near(dense, clusters, moved)) {
+      if (!current.contains(t)) added.push_back(t);
+    }
+    // LM1: the new triangles fill exactly the hole of the star (a disk: k - 2 triangles).
+    const auto hole = boundary_edges(star_c);
+    if (added.size() + 2 != star_c.size() || boundary_edges(added) != hole) {
+      ++stats.kept_not_disk;
+      continue;
+    }
+    // cond_2: every neighbour keeps the topological disk property.
+    bool disk = true;
+    for (const auto& e : hole) {
+      const std::uint32_t pl = e.first;
+      std::vector<Tri> kept;
+      for (std::uint32_t id : current.incident(pl)) {
+        const Tri& t = mt.triangles[id].vertices;
+        if (t[0] != w && t[1] != w && t[2] != w) kept.push_back(t);
+      }
+      if (!topological_disk_property(pl, kept, added)) {
+        disk = false;
+        break;
+      }
+    }
+    if (!disk) {
+      ++stats.kept_topology;
+      continue;
+    }
+    if (options.enforce_shape_bound) {
+      const bool good = std::all_of(added.begin(), added.end(), [&](const Tri& t) {
+        const Vec3& a = points[t[0]];
+        const Vec3& b = points[t[1]];
+        const Vec3& c = points[t[2]];
+        return aspect_ratio(a, b, c) <= bound && min_angle_degrees(a, b, c) >= min_angle - 1e-9 &&
+               max_angle_degrees(a, b, c) <= max_angle + 1e-9;
+      });
+      if (!good) {
+        ++stats.kept_shape;
+        continue;
+      }
+    }
+    const auto node = static_cast<std::uint32_t>(mt.nodes.size());
+    const Sample& s = sampling.samples[w];
+    mt.nodes.push_back({w, s.level, s.alpha, s.beta, s.beta});
+    const std::vector<std::uint32_t> star_ids = current.incident(w);
+    for (std::uint32_t id : star_ids) current.remove(mt, id, node);
+    for (const Tri& t : added) current.add(mt, t, node);
+    ++stats.removed;
+  }
+  // Drain.
+  const auto drain = static_cast<std::uint32_t>(mt.nodes.size());
+  mt.nodes.push_back({none, 0, 0.0, 0.0, 0.0});
+  for (MtTriangle& t : mt.triangles) {
+    if (t.destroyer == none) {
+      t.destroyer = drain;
+      ++stats.drain_triangles;
+    }
+  }
+  // Arcs: triangles grouped by (creator, destroyer), the lattice representation.
+  std::vector<std::uint32_t> order(mt.triangles.size());
+  for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    const MtTriangle& x = mt.triangles[a];
+    const MtTriangle& y = mt.triangles[b];
+    return std::tie(x.creator, x.destroyer, a) < std::tie(y.creator, y.destroyer, b);
+  });
+  for (std::uint32_t i = 0; i < order.size(); ++i) {
+    const MtTriangle& t = mt.triangles[order[i]];
+    if (mt.arcs.empty() || mt.arcs.back().from != t.creator || mt.arcs.back().to != t.destroyer) {
+      mt.arcs.push_back({t.creator, t.destroyer, i, 0});
+    }
+    ++mt.arcs.back().triangle_count;
+    mt.arc_triangles.push_back(order[i]);
+  }
+  stats.seconds_decimation = seconds_since(t0);
+  report_progress(options.progress, "decimation", 1.0);
+  return result;
+}
+
+std::string check_mt(const MultiTriangulation& mt) {
+  std::ostringstream msg;
+  if (mt.nodes.size() < 2) return "fewer than two nodes";
+  const auto n_nodes = static_cast<std::uint32_t>(mt.nodes.size());
+  std::vector<std::vector<Tri>> floor(n_nodes), created(n_nodes);
+  std::map<Tri, std::uint32_t> seen;
+  for (std::uint32_t i = 0; i < mt.triangles.size(); ++i) {
+    const MtTriangle& t = mt.triangles[i];
+    if (!(t.creator < t.destroyer) || t.destroyer >= n_nodes) {
+      msg << "triangle " << i << " has creator " << t.creator << " and destroyer " << t.destroyer;
+      return msg.str();
+    }
+    if (!seen.emplace(canonical(t.vertices), i).second) {
+      msg << "triangle " << i << " duplicates triangle " << seen[canonical(t.vertices)] << " (redundant MT)";
+      return msg.str();
+    }
+    created[t.creator].push_back(t.vertices);
+    floor[t.destroyer].push_back(t.vertices);
+  }
+  std::size_t labelled = 0;
+  for (std::size_t a = 0; a < mt.arcs.size(); ++a) {
+    const MtArc& arc = mt.arcs[a];
+    if (!(arc.from < arc.to)) {
+      msg << "arc " << a << " goes from node " << arc.from << " to node " << arc.to << " (not acyclic by order)";
+      return msg.str();
+    }
+    for (std::uint32_t k = 0; k < arc.triangle_count; ++k) {
+      const MtTriangle& t = mt.triangles[mt.arc_triangles[arc.first_triangle + k]];
+      if (t.creator != arc.from || t.destroyer != arc.to) {
+        msg << "arc " << a << " is labelled by a triangle it does not carry";
+        return msg.str();
+      }
+    }
+    labelled += arc.triangle_count;
+  }
+  if (labelled != mt.triangles.size()) return "some triangles label no arc";
+  for (std::uint32_t j = 1; j + 1 < n_nodes; ++j) {
+    std::sort(floor[j].begin(), floor[j].end());
+    std::sort(created[j].begin(), created[j].end());
+    if (boundary_edges(floor[j]) != boundary_edges(created[j])) {
+      msg << "node " << j << ": the floor and the modification have different boundaries (LM1)";
+      return msg.str();
+    }
+    std::vector<Tri> common;
+    std::set_intersection(floor[j].begin(), floor[j].end(), created[j].begin(), created[j].end(),
+                          std::back_inserter(common));
+    if (!common.empty()) {
+      msg << "node " << j << ": the floor and the modification share a triangle (LM2)";
+      return msg.str();
+    }
+  }
+  return {};
+}
+
+TriangleSoup mt_front_mesh(const MultiTriangulation& mt, std::uint32_t applied_nodes) {
+  TriangleSoup soup;
+  for (const MtSample& s : mt.samples) soup.points.push_back(s.position);
+  for (const MtTriangle& t : mt.triangles) {
+    if (t.creator < applied_nodes && t.destroyer >= applied_nodes) soup.triangles.push_back(t.vertices);
+  }
+  return soup;
+}
+
+}  // namespace hpdsmt
