@@ -42,6 +42,7 @@ int run(int argc, char** argv) {
   add(&hpdsmt::cli::add_info_command);
   add(&hpdsmt::cli::add_stats_command);
   add(&hpdsmt::cli::add_sample_command);
+  add(&hpdsmt::cli::add_build_command);
 
   try {
     app.parse(argc, argv);

@@ -59,7 +59,7 @@ const std::filesystem::path default_mesh = std::filesystem::path(HPDSMT_SOURCE_D
 }  // namespace
 
 TEST(Cli, HelpForEveryCommand) {
-  for (const char* cmd : {"--help", "info --help", "stats --help", "sample --help"}) {
+  for (const char* cmd : {"--help", "info --help", "stats --help", "sample --help", "build --help"}) {
     const RunResult r = run(cmd);
     EXPECT_EQ(r.exit_code, 0) << cmd;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd << ": " << r.out;
@@ -274,4 +274,23 @@ TEST(Cli, SampleRefusesOpenMeshesAndWritesNothing) {
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
   }
+}
+
+TEST(Cli, BuildWritesAValidatedMtAndRefusesOpenMeshes) {
+  const auto dir = hpdsmt::test::scratch_dir("cli_build");
+  const auto model = dir / "trefoil.hmt";
+  RunResult r = run("build " + quoted(default_mesh) + " -o " + quoted(model) + " --json -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(std::filesystem::exists(model));
+  EXPECT_GT(j["removed"].get<std::size_t>(), 0u);
+  EXPECT_EQ(j["nodes"].get<std::size_t>(), j["removed"].get<std::size_t>() + 2);  // root + removals + drain
+  EXPECT_LT(j["drain_triangles"].get<std::size_t>(), j["root_triangles"].get<std::size_t>());
+  const auto open = dir / "open.off";
+  write_text(open, "OFF\n4 3 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n");
+  const auto out = dir / "open.hmt";
+  r = run("build " + quoted(open) + " -o " + quoted(out));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("boundary edges"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
 }

@@ -1,0 +1,117 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `hpdsmt build MESH -o MODEL.hmt`: sampling, initial mesh, dense mesh and Algorithm 1 (issue 4).
+#include <tbb/global_control.h>
+
+#include <cstdio>
+#include <memory>
+
+#include "commands.h"
+#include "hpdsmt/io/load_surface.h"
+#include "hpdsmt/mesh/exceptions.h"
+#include "hpdsmt/mt/build_mt.h"
+#include "hpdsmt/mt/hmt_file.h"
+#include "hpdsmt/util/hash.h"
+#include "hpdsmt/version.h"
+#include "progress_bar.h"
+
+namespace hpdsmt::cli {
+
+namespace {
+
+struct BuildArgs {
+  std::string input;
+  std::string output;
+  SamplingOptions sampling;
+  BuildOptions build;
+  int threads = 0;
+  bool json = false;
+  bool quiet = false;
+};
+
+int run_build(BuildArgs& args) {
+  // Refuse a bad input before any work (load_closed_surface names the problems).
+  const LoadedSurface surface = load_closed_surface(args.input);
+  std::unique_ptr<tbb::global_control> threads;
+  if (args.threads > 0) {
+    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                    static_cast<std::size_t>(args.threads));
+  }
+  ProgressBar bar(!args.quiet);
+  args.sampling.progress = bar.callback();
+  args.build.progress = bar.callback();
+  const SamplingResult sampling = sample_hierarchy(surface.mesh, args.sampling);
+  BuildResult built = build_mt(surface.mesh, sampling, args.build);
+  bar.finish();
+  const std::string problem = check_mt(built.mt);
+  if (!problem.empty()) throw hpdsmt::Error("the MT failed its own check: " + problem);
+
+  const BuildStats& s = built.stats;
+  nlohmann::json meta = report_header("build", args.input);
+  meta["options"] = {{"ratio", args.sampling.ratio},
+                     {"finest_radius", args.sampling.finest_radius},
+                     {"seed", args.sampling.seed},
+                     {"enforce_shape_bound", args.build.enforce_shape_bound}};
+  meta["finest_radius"] = sampling.finest_radius;
+  meta["coarsest_radius"] = sampling.coarsest_radius;
+  meta["levels"] = sampling.levels.size();
+  meta["samples"] = s.samples;
+  meta["removed"] = s.removed;
+  meta["kept"] = {{"mismatch", s.kept_mismatch},
+                  {"not_disk", s.kept_not_disk},
+                  {"topology", s.kept_topology},
+                  {"shape", s.kept_shape}};
+  meta["nodes"] = built.mt.nodes.size();
+  meta["arcs"] = built.mt.arcs.size();
+  meta["triangles"] = built.mt.triangles.size();
+  meta["root_triangles"] = s.root_triangles;
+  meta["drain_triangles"] = s.drain_triangles;
+  meta["dense"] = {{"vertices", s.dense_vertices}, {"triangles", s.dense_triangles}};
+  meta["timings"] = {{"lfs", sampling.seconds_lfs},
+                     {"sampling", sampling.seconds_sampling},
+                     {"grading", sampling.seconds_grading},
+                     {"initial_mesh", s.seconds_initial},
+                     {"dense_mesh", s.seconds_dense},
+                     {"decimation", s.seconds_decimation}};
+  built.mt.metadata_json = meta.dump();
+  write_hmt(built.mt, args.output);
+
+  if (args.json) {
+    meta["output"] = args.output;
+    print_json(meta);
+    return 0;
+  }
+  std::printf("%zu samples in %zu levels (r %.6g .. %.6g); removed %zu, kept %zu (mismatch %zu, not a disk %zu, "
+              "topology %zu, shape %zu)\n",
+              s.samples, sampling.levels.size(), sampling.coarsest_radius, sampling.finest_radius, s.removed,
+              s.samples - s.removed, s.kept_mismatch, s.kept_not_disk, s.kept_topology, s.kept_shape);
+  std::printf("MT: %zu nodes, %zu arcs, %zu triangles; root %zu triangles, drain %zu triangles\n",
+              built.mt.nodes.size(), built.mt.arcs.size(), built.mt.triangles.size(), s.root_triangles,
+              s.drain_triangles);
+  std::printf("time: sampling %.2f s, initial mesh %.2f s, dense mesh %.2f s, decimation %.2f s\nwrote %s\n",
+              sampling.seconds_lfs + sampling.seconds_sampling + sampling.seconds_grading, s.seconds_initial,
+              s.seconds_dense, s.seconds_decimation, args.output.c_str());
+  return 0;
+}
+
+}  // namespace
+
+Runner add_build_command(CLI::App& app) {
+  auto args = std::make_shared<BuildArgs>();
+  CLI::App* sub = app.add_subcommand("build", "Build the HPDS-MT of a closed mesh into an .hmt file (experimental)");
+  sub->add_option("mesh", args->input, "Input closed mesh")->required()->check(CLI::ExistingFile);
+  sub->add_option("-o,--output", args->output, "Output .hmt file")->required();
+  sub->add_option("--ratio", args->sampling.ratio, "Radius ratio c between levels")
+      ->default_val(0.95)
+      ->check(CLI::Range(0.5, 0.99));
+  sub->add_option("--finest-radius", args->sampling.finest_radius,
+                  "Finest radius r_h (0: smallest local feature size at the vertices)")
+      ->default_val(0.0)
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--seed", args->sampling.seed, "Random seed")->default_val(1);
+  sub->add_option("--threads", args->threads, "Worker threads (0: all cores)")->default_val(0)->check(CLI::NonNegativeNumber);
+  sub->add_flag("--json", args->json, "Print a JSON report on stdout");
+  sub->add_flag("-q,--quiet", args->quiet, "No progress bar");
+  return [args] { return run_build(*args); };
+}
+
+}  // namespace hpdsmt::cli
