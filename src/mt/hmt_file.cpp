@@ -23,13 +23,13 @@ namespace {
 namespace fs = std::filesystem;
 using io_detail::str_cat;
 
-constexpr std::array<char, 8> kMagic = {'H', 'P', 'D', 'S', 'M', 'T', '\r', '\n'};
-constexpr std::uint32_t kEndianTag = 0x01020304U;
-constexpr std::uint32_t kSwappedEndianTag = 0x04030201U;
-constexpr std::uint64_t kFixedHeaderSize = 24;  // magic, version, endianness, count, flags
-constexpr std::uint64_t kTableEntrySize = 32;
-constexpr std::uint64_t kChecksumSize = 4;
-constexpr std::size_t kChunkBytes = 1 << 16;
+constexpr std::array<char, 8> magic = {'H', 'P', 'D', 'S', 'M', 'T', '\r', '\n'};
+constexpr std::uint32_t endian_tag = 0x01020304U;
+constexpr std::uint32_t swapped_endian_tag = 0x04030201U;
+constexpr std::uint64_t fixed_header_size = 24;  // magic, version, endianness, count, flags
+constexpr std::uint64_t table_entry_size = 32;
+constexpr std::uint64_t checksum_size = 4;
+constexpr std::size_t chunk_bytes = 1 << 16;
 
 // The sections this version knows, in the order the writer lays them out. Index k holds id k + 1.
 enum Known : std::size_t { kSamples, kTriangles, kNodes, kArcs, kArcTriangles, kMetadata, kKnownCount };
@@ -38,7 +38,7 @@ struct KnownSection {
   std::uint32_t element_size;
   const char* name;
 };
-constexpr std::array<KnownSection, kKnownCount> kKnown = {{
+constexpr std::array<KnownSection, kKnownCount> known_sections = {{
     {1, 72, "samples"},
     {2, 20, "triangles"},
     {3, 32, "nodes"},
@@ -65,13 +65,13 @@ constexpr std::array<std::uint32_t, 256> make_crc_table() {
   }
   return table;
 }
-constexpr std::array<std::uint32_t, 256> kCrcTable = make_crc_table();
+constexpr std::array<std::uint32_t, 256> crc_table = make_crc_table();
 
 class Crc32 {
  public:
   void update(const unsigned char* bytes, std::size_t n) {
     std::uint32_t c = state_;
-    for (std::size_t i = 0; i < n; ++i) c = kCrcTable[(c ^ bytes[i]) & 0xFFU] ^ (c >> 8);
+    for (std::size_t i = 0; i < n; ++i) c = crc_table[(c ^ bytes[i]) & 0xFFU] ^ (c >> 8);
     state_ = c;
   }
   [[nodiscard]] std::uint32_t value() const { return state_ ^ 0xFFFFFFFFU; }
@@ -81,9 +81,9 @@ class Crc32 {
 };
 
 std::string hex32(std::uint32_t value) {
-  static constexpr char kHex[] = "0123456789abcdef";
+  static constexpr char hex_digits[] = "0123456789abcdef";
   std::string out = "0x";
-  for (int shift = 28; shift >= 0; shift -= 4) out.push_back(kHex[(value >> shift) & 15U]);
+  for (int shift = 28; shift >= 0; shift -= 4) out.push_back(hex_digits[(value >> shift) & 15U]);
   return out;
 }
 
@@ -176,7 +176,7 @@ void decode(const unsigned char* p, std::uint32_t& index) {
 /// Encodes the records of one vector chunk by chunk and hands each chunk to `sink`.
 template <class T, class Sink>
 void encode_records(const std::vector<T>& items, std::size_t element_size, Sink& sink) {
-  const std::size_t per_chunk = kChunkBytes / element_size;
+  const std::size_t per_chunk = chunk_bytes / element_size;
   std::vector<unsigned char> buffer(per_chunk * element_size);
   for (std::size_t first = 0; first < items.size(); first += per_chunk) {
     const std::size_t n = std::min(per_chunk, items.size() - first);
@@ -188,7 +188,7 @@ void encode_records(const std::vector<T>& items, std::size_t element_size, Sink&
 /// The bytes of known section k, in chunks.
 template <class Sink>
 void emit_section(const MultiTriangulation& mt, std::size_t k, Sink& sink) {
-  const std::size_t element_size = kKnown[k].element_size;
+  const std::size_t element_size = known_sections[k].element_size;
   switch (k) {
     case kSamples: encode_records(mt.samples, element_size, sink); break;
     case kTriangles: encode_records(mt.triangles, element_size, sink); break;
@@ -216,7 +216,7 @@ std::uint64_t element_count(const MultiTriangulation& mt, std::size_t k) {
 
 /// Decodes n records of known section k and appends them to the MT.
 void decode_records(std::size_t k, const unsigned char* p, std::size_t n, MultiTriangulation& mt) {
-  const std::size_t step = kKnown[k].element_size;
+  const std::size_t step = known_sections[k].element_size;
   const auto append = [&](auto& items) {
     const std::size_t old_size = items.size();
     items.resize(old_size + n);
@@ -304,13 +304,13 @@ std::optional<Problem> find_problem(const MultiTriangulation& mt) {
   for (std::size_t i = 0; i < mt.nodes.size(); ++i) {
     const std::uint32_t s = mt.nodes[i].sample;
     if (s != MultiTriangulation::invalid && s >= samples) {
-      return Problem{kNodes, i * kKnown[kNodes].element_size,
+      return Problem{kNodes, i * known_sections[kNodes].element_size,
                      str_cat("node ", i, " removes sample ", s, ", but there are only ", samples, " samples")};
     }
   }
   for (std::size_t i = 0; i < mt.triangles.size(); ++i) {
     const MtTriangle& t = mt.triangles[i];
-    const std::uint64_t at = i * kKnown[kTriangles].element_size;
+    const std::uint64_t at = i * known_sections[kTriangles].element_size;
     for (std::size_t k = 0; k < 3; ++k) {
       if (t.vertices[k] >= samples) {
         return Problem{kTriangles, at + 4 * k,
@@ -330,7 +330,7 @@ std::optional<Problem> find_problem(const MultiTriangulation& mt) {
   }
   for (std::size_t i = 0; i < mt.arcs.size(); ++i) {
     const MtArc& a = mt.arcs[i];
-    const std::uint64_t at = i * kKnown[kArcs].element_size;
+    const std::uint64_t at = i * known_sections[kArcs].element_size;
     if (a.from >= nodes || a.to >= nodes) {
       return Problem{kArcs, at + (a.from >= nodes ? 0 : 4),
                      str_cat("arc ", i, " goes from node ", a.from, " to node ", a.to, ", but there are only ", nodes,
@@ -345,7 +345,7 @@ std::optional<Problem> find_problem(const MultiTriangulation& mt) {
   }
   for (std::size_t i = 0; i < mt.arc_triangles.size(); ++i) {
     if (mt.arc_triangles[i] >= triangles) {
-      return Problem{kArcTriangles, i * kKnown[kArcTriangles].element_size,
+      return Problem{kArcTriangles, i * known_sections[kArcTriangles].element_size,
                      str_cat("arc_triangles[", i, "] is triangle ", mt.arc_triangles[i], ", but there are only ",
                              triangles, " triangles")};
     }
@@ -369,7 +369,7 @@ struct Entry {
   std::optional<std::size_t> known;
 
   [[nodiscard]] std::string name() const {
-    return known ? str_cat("'", kKnown[*known].name, "'") : str_cat("with unknown id ", id);
+    return known ? str_cat("'", known_sections[*known].name, "'") : str_cat("with unknown id ", id);
   }
 };
 
@@ -382,7 +382,7 @@ void read_exact(io_detail::InputFile& in, void* destination, std::size_t n) {
 void read_section(io_detail::InputFile& in, const Entry& e, MultiTriangulation& mt) {
   in.seek(e.offset);
   const std::size_t step = e.known ? e.element_size : 1;
-  const std::size_t chunk = std::max<std::size_t>(1, kChunkBytes / step) * step;
+  const std::size_t chunk = std::max<std::size_t>(1, chunk_bytes / step) * step;
   std::vector<unsigned char> buffer(static_cast<std::size_t>(std::min<std::uint64_t>(chunk, e.size)));
   if (e.known) reserve_records(*e.known, static_cast<std::size_t>(e.size / step), mt);
   Crc32 crc;
@@ -403,7 +403,7 @@ void read_section(io_detail::InputFile& in, const Entry& e, MultiTriangulation& 
 /// so that every byte of the file is checked by something.
 void check_unused_bytes(io_detail::InputFile& in, std::uint64_t begin, std::uint64_t end) {
   in.seek(begin);
-  std::vector<unsigned char> buffer(static_cast<std::size_t>(std::min<std::uint64_t>(kChunkBytes, end - begin)));
+  std::vector<unsigned char> buffer(static_cast<std::size_t>(std::min<std::uint64_t>(chunk_bytes, end - begin)));
   for (std::uint64_t at = begin; at < end;) {
     const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(buffer.size(), end - at));
     read_exact(in, buffer.data(), n);
@@ -428,34 +428,34 @@ void write_hmt(const MultiTriangulation& mt, const std::filesystem::path& file) 
   std::array<std::uint64_t, kKnownCount> sizes{};
   std::array<std::uint32_t, kKnownCount> crcs{};
   for (std::size_t k = 0; k < kKnownCount; ++k) {
-    sizes[k] = element_count(mt, k) * kKnown[k].element_size;
+    sizes[k] = element_count(mt, k) * known_sections[k].element_size;
     Crc32 crc;
     auto add = [&crc](const unsigned char* bytes, std::size_t n) { crc.update(bytes, n); };
     emit_section(mt, k, add);
     crcs[k] = crc.value();
   }
 
-  const std::uint64_t header_size = kFixedHeaderSize + kKnownCount * kTableEntrySize + kChecksumSize;
+  const std::uint64_t header_size = fixed_header_size + kKnownCount * table_entry_size + checksum_size;
   std::vector<unsigned char> header(static_cast<std::size_t>(header_size));
   unsigned char* p = header.data();
-  std::memcpy(p, kMagic.data(), kMagic.size());
-  p += kMagic.size();
+  std::memcpy(p, magic.data(), magic.size());
+  p += magic.size();
   put(p, hmt_format_version);
-  put(p, kEndianTag);
+  put(p, endian_tag);
   put(p, static_cast<std::uint32_t>(kKnownCount));
   put(p, std::uint32_t{0});  // flags
   std::uint64_t offset = header_size;
   for (std::size_t k = 0; k < kKnownCount; ++k) {
-    put(p, kKnown[k].id);
+    put(p, known_sections[k].id);
     put(p, std::uint32_t{0});  // reserved
     put(p, offset);
     put(p, sizes[k]);
     put(p, crcs[k]);
-    put(p, kKnown[k].element_size);
+    put(p, known_sections[k].element_size);
     offset += sizes[k];
   }
   Crc32 header_crc;
-  header_crc.update(header.data(), header.size() - kChecksumSize);
+  header_crc.update(header.data(), header.size() - checksum_size);
   put(p, header_crc.value());
 
   io_detail::OutputFile out(file);
@@ -469,24 +469,24 @@ MultiTriangulation read_hmt(const std::filesystem::path& file) {
   io_detail::InputFile in(file);
   const std::uint64_t file_size = in.size();
 
-  std::array<unsigned char, kFixedHeaderSize> fixed{};
-  const auto have = static_cast<std::size_t>(std::min<std::uint64_t>(file_size, kFixedHeaderSize));
+  std::array<unsigned char, fixed_header_size> fixed{};
+  const auto have = static_cast<std::size_t>(std::min<std::uint64_t>(file_size, fixed_header_size));
   read_exact(in, fixed.data(), have);
-  const std::size_t magic_have = std::min(have, kMagic.size());
-  if (std::memcmp(fixed.data(), kMagic.data(), magic_have) != 0) {
+  const std::size_t magic_have = std::min(have, magic.size());
+  if (std::memcmp(fixed.data(), magic.data(), magic_have) != 0) {
     if (have >= 7 && std::memcmp(fixed.data(), "HPDSMT\n", 7) == 0) {
       in.fail("not an .hmt file (its magic lost the '\\r': was it copied in text mode?)");
     }
     in.fail("not an .hmt file (wrong magic bytes)");
   }
-  const std::uint64_t smallest = kFixedHeaderSize + kChecksumSize;
+  const std::uint64_t smallest = fixed_header_size + checksum_size;
   if (file_size < smallest) {
     in.fail(str_cat("truncated file: ", file_size, " bytes, but an .hmt header needs at least ", smallest));
   }
 
   const std::uint32_t tag = io_detail::load<std::uint32_t>(fixed.data() + 12, false);
-  if (tag == kSwappedEndianTag) in.fail_byte(12, "big-endian file, not supported (.hmt files are little-endian)");
-  if (tag != kEndianTag) in.fail_byte(12, str_cat("corrupt endianness tag ", hex32(tag)));
+  if (tag == swapped_endian_tag) in.fail_byte(12, "big-endian file, not supported (.hmt files are little-endian)");
+  if (tag != endian_tag) in.fail_byte(12, str_cat("corrupt endianness tag ", hex32(tag)));
 
   const std::uint32_t version = io_detail::load<std::uint32_t>(fixed.data() + 8, false);
   if (version > hmt_format_version) {
@@ -497,20 +497,20 @@ MultiTriangulation read_hmt(const std::filesystem::path& file) {
 
   // The table size is bounded by the file size before anything is allocated for it.
   const std::uint32_t count = io_detail::load<std::uint32_t>(fixed.data() + 16, false);
-  const std::uint64_t header_size = kFixedHeaderSize + std::uint64_t{count} * kTableEntrySize + kChecksumSize;
+  const std::uint64_t header_size = fixed_header_size + std::uint64_t{count} * table_entry_size + checksum_size;
   if (header_size > file_size) {
     in.fail(str_cat("truncated file: the header lists ", count, " sections, so it needs ", header_size,
                     " bytes, but the file has ", file_size));
   }
   std::vector<unsigned char> header(static_cast<std::size_t>(header_size));
   std::memcpy(header.data(), fixed.data(), fixed.size());
-  read_exact(in, header.data() + kFixedHeaderSize, header.size() - kFixedHeaderSize);
+  read_exact(in, header.data() + fixed_header_size, header.size() - fixed_header_size);
   Crc32 header_crc;
-  header_crc.update(header.data(), header.size() - kChecksumSize);
+  header_crc.update(header.data(), header.size() - checksum_size);
   const std::uint32_t stored_header_crc =
-      io_detail::load<std::uint32_t>(header.data() + header.size() - kChecksumSize, false);
+      io_detail::load<std::uint32_t>(header.data() + header.size() - checksum_size, false);
   if (stored_header_crc != header_crc.value()) {
-    in.fail_byte(header_size - kChecksumSize,
+    in.fail_byte(header_size - checksum_size,
                  str_cat("header checksum mismatch (stored ", hex32(stored_header_crc), ", computed ",
                          hex32(header_crc.value()), "): the header or the section table is corrupt"));
   }
@@ -522,7 +522,7 @@ MultiTriangulation read_hmt(const std::filesystem::path& file) {
   std::array<const Entry*, kKnownCount> found{};
   for (std::uint32_t j = 0; j < count; ++j) {
     Entry& e = entries[j];
-    e.table_at = kFixedHeaderSize + std::uint64_t{j} * kTableEntrySize;
+    e.table_at = fixed_header_size + std::uint64_t{j} * table_entry_size;
     const unsigned char* q = header.data() + e.table_at;
     e.id = get<std::uint32_t>(q);
     const auto reserved = get<std::uint32_t>(q);
@@ -535,9 +535,9 @@ MultiTriangulation read_hmt(const std::filesystem::path& file) {
     if (e.known) {
       if (found[*e.known] != nullptr) in.fail_byte(e.table_at, str_cat("second section ", e.name()));
       found[*e.known] = &e;
-      if (e.element_size != kKnown[*e.known].element_size) {
+      if (e.element_size != known_sections[*e.known].element_size) {
         in.fail_byte(e.table_at + 28, str_cat("section ", e.name(), " has element size ", e.element_size,
-                                              ", but format version 1 stores ", kKnown[*e.known].element_size,
+                                              ", but format version 1 stores ", known_sections[*e.known].element_size,
                                               "-byte records"));
       }
     } else if (e.element_size == 0) {
@@ -558,7 +558,7 @@ MultiTriangulation read_hmt(const std::filesystem::path& file) {
     }
   }
   for (std::size_t k = 0; k < kKnownCount; ++k) {
-    if (found[k] == nullptr) in.fail(str_cat("missing mandatory section '", kKnown[k].name, "'"));
+    if (found[k] == nullptr) in.fail(str_cat("missing mandatory section '", known_sections[k].name, "'"));
   }
 
   std::vector<std::size_t> order(entries.size());

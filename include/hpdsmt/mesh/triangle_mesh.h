@@ -30,7 +30,7 @@ struct Handle {
   constexpr Handle() = default;
   constexpr explicit Handle(std::uint32_t i) : idx(i) {}
   [[nodiscard]] constexpr bool is_valid() const { return idx != invalid_index; }
-  friend constexpr auto operator<=>(const Handle&, const Handle&) = default;
+  friend constexpr auto operator<=>(const Handle&, const Handle&) = default;  // NOLINT(modernize-use-nullptr): clang-tidy 14 misreads the defaulted comparison
 };
 
 struct VertexTag {};
