@@ -2,20 +2,54 @@
 #include "hpdsmt/sampling/localized_neighborhood.h"
 
 #include <algorithm>
+#include <cmath>
 #include <queue>
 
 namespace hpdsmt {
 
-double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
+namespace {
+
+// Squared distance from p to the segment's nearest point as point_segment_distance computes
+// it: point_segment_distance(p, a, b) == std::sqrt(segment_distance2(p, a, b)) exactly.
+[[gnu::always_inline]] inline double segment_distance2(const Vec3& p, const Vec3& a, const Vec3& b) {
   const Vec3 ab = b - a;
   const double len2 = squared_norm(ab);
   double t = len2 > 0.0 ? dot(p - a, ab) / len2 : 0.0;
   t = std::clamp(t, 0.0, 1.0);
-  return distance(p, a + ab * t);
+  return squared_distance(p, a + ab * t);
+}
+
+[[gnu::always_inline]] inline double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
+  return std::sqrt(segment_distance2(p, a, b));
+}
+
+// Margins around r^2 outside which sqrt(d2) < r is decided without the square root (the
+// rounding of d2 vs r^2 is some 1e-16 relative); inside them the exact test decides.
+constexpr double below = 1.0 - 1e-9;
+constexpr double above = 1.0 + 1e-9;
+
+}  // namespace
+
+double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) { return segment_distance(p, a, b); }
+
+FaceAdjacency::FaceAdjacency(const TriangleMesh& mesh)
+    : neighbor(3 * static_cast<std::size_t>(mesh.n_faces())), corner(3 * static_cast<std::size_t>(mesh.n_faces())) {
+  for (std::uint32_t f = 0; f < mesh.n_faces(); ++f) {
+    Halfedge h = mesh.halfedge(Face(f));
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      const Face g = mesh.face(TriangleMesh::opposite(h));
+      neighbor[3 * f + k] = g.is_valid() ? g.idx : Face::invalid_index;
+      corner[3 * f + k] = mesh.from_vertex(h).idx;
+      h = mesh.next(h);
+    }
+  }
 }
 
 NeighborhoodQuery::NeighborhoodQuery(const TriangleMesh& mesh)
-    : mesh_(mesh), stamp_(mesh.n_faces(), 0), best_(mesh.n_faces(), 0.0) {}
+    : NeighborhoodQuery(mesh, std::make_shared<const FaceAdjacency>(mesh)) {}
+
+NeighborhoodQuery::NeighborhoodQuery(const TriangleMesh& mesh, std::shared_ptr<const FaceAdjacency> adjacency)
+    : mesh_(mesh), adjacency_(std::move(adjacency)), stamp_(mesh.n_faces(), 0), best_(mesh.n_faces(), 0.0) {}
 
 bool NeighborhoodQuery::next_generation() {
   if (++generation_ == 0) {
@@ -28,6 +62,11 @@ bool NeighborhoodQuery::next_generation() {
 const std::vector<std::uint32_t>& NeighborhoodQuery::faces_within(const Vec3& center, std::uint32_t start_face,
                                                                   double radius) {
   next_generation();
+  const std::uint32_t* neighbor = adjacency_->neighbor.data();
+  const std::uint32_t* corner = adjacency_->corner.data();
+  const Vec3* points = mesh_.positions().data();
+  const double r2_in = radius * radius * below;
+  const double r2_out = radius * radius * above;
   faces_.clear();
   stack_.clear();
   stamp_[start_face] = generation_;
@@ -36,22 +75,19 @@ const std::vector<std::uint32_t>& NeighborhoodQuery::faces_within(const Vec3& ce
   while (!stack_.empty()) {
     const std::uint32_t f = stack_.back();
     stack_.pop_back();
-    const Halfedge h0 = mesh_.halfedge(Face(f));
-    Halfedge h = h0;
-    do {
-      const Halfedge o = TriangleMesh::opposite(h);
-      const Face g = mesh_.face(o);
-      if (g.is_valid() && stamp_[g.idx] != generation_) {
-        const Vec3& a = mesh_.position(mesh_.from_vertex(h));
-        const Vec3& b = mesh_.position(mesh_.to_vertex(h));
-        if (point_segment_distance(center, a, b) < radius) {
-          stamp_[g.idx] = generation_;
-          faces_.push_back(g.idx);
-          stack_.push_back(g.idx);
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      const std::uint32_t g = neighbor[3 * f + k];
+      if (g != Face::invalid_index && stamp_[g] != generation_) {
+        const Vec3& a = points[corner[3 * f + k]];
+        const Vec3& b = points[corner[3 * f + (k == 2 ? 0 : k + 1)]];
+        const double d2 = segment_distance2(center, a, b);
+        if (d2 < r2_in || (d2 <= r2_out && std::sqrt(d2) < radius)) {
+          stamp_[g] = generation_;
+          faces_.push_back(g);
+          stack_.push_back(g);
         }
       }
-      h = mesh_.next(h);
-    } while (h != h0);
+    }
   }
   return faces_;
 }
@@ -60,6 +96,10 @@ const std::vector<std::pair<std::uint32_t, double>>& NeighborhoodQuery::entry_ra
                                                                                     std::uint32_t start_face,
                                                                                     double limit) {
   next_generation();
+  const std::uint32_t* neighbor = adjacency_->neighbor.data();
+  const std::uint32_t* corner = adjacency_->corner.data();
+  const Vec3* points = mesh_.positions().data();
+  const double limit2_out = limit * limit * above;
   entries_.clear();
   std::vector<HeapItem>& heap = heap_;
   heap.clear();
@@ -79,25 +119,24 @@ const std::vector<std::pair<std::uint32_t, double>>& NeighborhoodQuery::entry_ra
     if (best_[f] < 0.0) continue;  // already finished
     entries_.emplace_back(f, d);
     best_[f] = -1.0;  // finished
-    const Halfedge h0 = mesh_.halfedge(Face(f));
-    Halfedge h = h0;
-    do {
-      const Face g = mesh_.face(TriangleMesh::opposite(h));
-      if (g.is_valid()) {
-        const bool seen = stamp_[g.idx] == generation_;
-        if (!seen || best_[g.idx] >= 0.0) {
-          const Vec3& a = mesh_.position(mesh_.from_vertex(h));
-          const Vec3& b = mesh_.position(mesh_.to_vertex(h));
-          const double enter = std::max(d, point_segment_distance(center, a, b));
-          if (enter < limit && (!seen || enter < best_[g.idx])) {
-            stamp_[g.idx] = generation_;
-            best_[g.idx] = enter;
-            push(enter, g.idx);
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      const std::uint32_t g = neighbor[3 * f + k];
+      if (g != Face::invalid_index) {
+        const bool seen = stamp_[g] == generation_;
+        if (!seen || best_[g] >= 0.0) {
+          const Vec3& a = points[corner[3 * f + k]];
+          const Vec3& b = points[corner[3 * f + (k == 2 ? 0 : k + 1)]];
+          const double d2 = segment_distance2(center, a, b);
+          if (d2 > limit2_out) continue;  // sqrt(d2) >= limit: not entered below the limit
+          const double enter = std::max(d, std::sqrt(d2));
+          if (enter < limit && (!seen || enter < best_[g])) {
+            stamp_[g] = generation_;
+            best_[g] = enter;
+            push(enter, g);
           }
         }
       }
-      h = mesh_.next(h);
-    } while (h != h0);
+    }
   }
   // Faces are finished in (entry radius, face index) order: already sorted.
   return entries_;

@@ -34,6 +34,23 @@ class PointGrid {
       }
     }
   }
+  /// True when pred(j) holds for some point j in the 27 cells around p (stops at the first).
+  template <class F>
+  [[nodiscard]] bool any_near(const Vec3& p, F&& pred) const {
+    const auto c = cell(p);
+    for (long dx = -1; dx <= 1; ++dx) {
+      for (long dy = -1; dy <= 1; ++dy) {
+        for (long dz = -1; dz <= 1; ++dz) {
+          const auto it = cells_.find(key({c[0] + dx, c[1] + dy, c[2] + dz}));
+          if (it == cells_.end()) continue;
+          for (std::uint32_t j : it->second) {
+            if (pred(j)) return true;
+          }
+        }
+      }
+    }
+    return false;
+  }
 
  private:
   [[nodiscard]] std::array<long, 3> cell(const Vec3& p) const {

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <sstream>
 #include <tuple>
@@ -35,6 +36,16 @@ struct Fragment {
   std::uint32_t depth;
   std::array<double, 3> u;
   std::array<double, 3> v;
+  // Size of the face's ball list when the fragment was last found uncovered: the balls of a
+  // face only grow within a level, so an unchanged list means it is still uncovered.
+  std::uint32_t checked = 0;
+};
+
+// A registered neighbourhood: the sample and its position, kept with the face's list so the
+// coverage tests read contiguous memory.
+struct Ball {
+  Vec3 p;
+  std::uint32_t id;
 };
 
 struct FaceGeometry {
@@ -52,8 +63,12 @@ class LevelSampler {
         samples_in_face_(samples_in_face),
         geometry_(geometry),
         options_(options),
-        query_(mesh),
+        adjacency_(std::make_shared<const FaceAdjacency>(mesh)),
+        query_(mesh, adjacency_),
+        queries_([this] { return NeighborhoodQuery(mesh_, adjacency_); }),
         disks_(mesh.n_faces()) {}
+
+  [[nodiscard]] const std::shared_ptr<const FaceAdjacency>& adjacency() const { return adjacency_; }
 
   SamplingLevel run(std::uint32_t level, double radius, std::uint32_t n_levels) {
     const auto t0 = Clock::now();
@@ -66,6 +81,8 @@ class LevelSampler {
     Random rng(options_.seed, level);
 
     for (auto& d : disks_) d.clear();
+    pos_.resize(samples_.size());
+    for (std::size_t s = 0; s < samples_.size(); ++s) pos_[s] = samples_[s].position;
     register_all_disks();
 
     // The faces no single ball covers, found in parallel by fixed chunks kept in order.
@@ -77,8 +94,11 @@ class LevelSampler {
       std::vector<std::vector<Fragment>> open(n_chunks);
       tbb::parallel_for(std::uint32_t{0}, n_chunks, [&](std::uint32_t c) {
         for (std::uint32_t f = c * chunk; f < std::min(nf, (c + 1) * chunk); ++f) {
-          const Fragment frag{f, 0, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
-          if (!covered(frag)) open[c].push_back(frag);
+          Fragment frag{f, 0, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
+          if (!covered(frag)) {
+            frag.checked = static_cast<std::uint32_t>(disks_[f].size());
+            open[c].push_back(frag);
+          }
         }
       });
       for (const auto& part : open) fragments.insert(fragments.end(), part.begin(), part.end());
@@ -127,7 +147,7 @@ class LevelSampler {
       info.fragments += fragments.size();
       next.clear();
       for (const Fragment& frag : fragments) {
-        if (covered(frag)) continue;
+        if (frag.checked != disks_[frag.face].size() && covered(frag)) continue;
         if (static_cast<int>(frag.depth) >= options_.max_fragment_depth) {
           if (blocked(frag, true)) {
             ++info.blocked_fragments;
@@ -146,14 +166,17 @@ class LevelSampler {
         const double mv[3] = {0.5 * (frag.v[0] + frag.v[1]), 0.5 * (frag.v[1] + frag.v[2]),
                               0.5 * (frag.v[2] + frag.v[0])};
         const std::uint32_t d = frag.depth + 1;
-        const Fragment children[4] = {
+        Fragment children[4] = {
             {frag.face, d, {frag.u[0], mu[0], mu[2]}, {frag.v[0], mv[0], mv[2]}},
             {frag.face, d, {mu[0], frag.u[1], mu[1]}, {mv[0], frag.v[1], mv[1]}},
             {frag.face, d, {mu[2], mu[1], frag.u[2]}, {mv[2], mv[1], frag.v[2]}},
             {frag.face, d, {mu[0], mu[1], mu[2]}, {mv[0], mv[1], mv[2]}},
         };
-        for (const Fragment& c : children) {
-          if (!covered(c)) next.push_back(c);
+        for (Fragment& c : children) {
+          if (!covered(c)) {
+            c.checked = static_cast<std::uint32_t>(disks_[c.face].size());
+            next.push_back(c);
+          }
         }
       }
       fragments.swap(next);
@@ -192,9 +215,8 @@ class LevelSampler {
     constexpr std::uint32_t chunk = 512;
     const std::uint32_t n_chunks = (n + chunk - 1) / chunk;
     std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> found(n_chunks);
-    tbb::enumerable_thread_specific<NeighborhoodQuery> queries([this] { return NeighborhoodQuery(mesh_); });
     tbb::parallel_for(std::uint32_t{0}, n_chunks, [&](std::uint32_t c) {
-      NeighborhoodQuery& query = queries.local();
+      NeighborhoodQuery& query = queries_.local();
       auto& out = found[c];
       for (std::uint32_t s = c * chunk; s < std::min(n, (c + 1) * chunk); ++s) {
         const Sample& smp = samples_[s];
@@ -202,7 +224,7 @@ class LevelSampler {
       }
     });
     for (const auto& out : found) {
-      for (const auto& [g, s] : out) disks_[g].push_back(s);
+      for (const auto& [g, s] : out) disks_[g].push_back({pos_[s], s});
     }
   }
 
@@ -216,43 +238,102 @@ class LevelSampler {
     const Vec3 c0 = point(f.face, f.u[0], f.v[0]);
     const Vec3 c1 = point(f.face, f.u[1], f.v[1]);
     const Vec3 c2 = point(f.face, f.u[2], f.v[2]);
-    const std::vector<std::uint32_t>& balls = disks_[f.face];
-    for (std::uint32_t s : balls) {
-      const Vec3& p = samples_[s].position;
-      if (squared_distance(p, c0) < radius2_ && squared_distance(p, c1) < radius2_ &&
-          squared_distance(p, c2) < radius2_) {
-        return true;
-      }
+    const std::vector<Ball>& all_balls = disks_[f.face];
+    bool held0 = false;
+    bool held1 = false;
+    bool held2 = false;
+    for (const Ball& ball : all_balls) {
+      const Vec3& p = ball.p;
+      const bool in0 = squared_distance(p, c0) < radius2_;
+      const bool in1 = squared_distance(p, c1) < radius2_;
+      const bool in2 = squared_distance(p, c2) < radius2_;
+      if (in0 && in1 && in2) return true;
+      held0 = held0 || in0;
+      held1 = held1 || in1;
+      held2 = held2 || in2;
     }
-    if (balls.size() < 2) return false;
+    // A corner in no ball is an uncovered point (this also settles fewer than two balls).
+    if (!(held0 && held1 && held2)) return false;
+    // Only the balls meeting the fragment matter: dropping a ball that holds no point of
+    // the fragment leaves the union over the fragment unchanged. A ball whose centre is at
+    // least r + R from the centroid (R: the fragment's circumradius about it) holds none.
+    const Vec3 mid = (c0 + c1 + c2) * (1.0 / 3.0);
+    const double big_r =
+        std::sqrt(std::max({squared_distance(mid, c0), squared_distance(mid, c1), squared_distance(mid, c2)}));
+    const double reach = (radius_ + big_r) * (1.0 + 1e-9);
+    const double reach2 = reach * reach;
     constexpr std::size_t max_vertices = 40;
-    if (balls.size() + 3 > max_vertices) return false;  // never seen; fall back to splitting
-    std::array<Vec3, max_vertices> poly{};
-    std::array<Vec3, max_vertices> clipped{};
-    for (std::uint32_t i : balls) {
-      const Vec3& xi = samples_[i].position;
+    std::array<Vec3, max_vertices> balls;
+    std::size_t n_balls = 0;
+    bool held_m = false;
+    for (const Ball& ball : all_balls) {
+      const double d2 = squared_distance(ball.p, mid);
+      if (!(d2 < reach2)) continue;
+      held_m = held_m || d2 < radius2_;
+      if (n_balls + 3 >= max_vertices) return false;  // never seen; fall back to splitting
+      balls[n_balls++] = ball.p;
+    }
+    if (!held_m) return false;  // the centroid is an uncovered point
+    // So is an edge midpoint in no ball: cheap to rule out before the clipping.
+    {
+      const Vec3 m01 = (c0 + c1) * 0.5;
+      const Vec3 m12 = (c1 + c2) * 0.5;
+      const Vec3 m20 = (c2 + c0) * 0.5;
+      bool h01 = false;
+      bool h12 = false;
+      bool h20 = false;
+      for (std::size_t bi = 0; bi < n_balls; ++bi) {
+        h01 = h01 || squared_distance(balls[bi], m01) < radius2_;
+        h12 = h12 || squared_distance(balls[bi], m12) < radius2_;
+        h20 = h20 || squared_distance(balls[bi], m20) < radius2_;
+      }
+      if (!(h01 && h12 && h20)) return false;
+    }
+    std::array<Vec3, max_vertices> poly;
+    std::array<Vec3, max_vertices> clipped;
+    std::array<std::pair<double, std::uint32_t>, max_vertices> order;
+    for (std::size_t bi = 0; bi < n_balls; ++bi) {
+      const Vec3& xi = balls[bi];
+      // The other centres by distance to xi: the nearest bisectors cut the most, so the
+      // clipped polygon soon lies in ball i (clipping only shrinks it) or vanishes.
+      std::size_t n_order = 0;
+      for (std::size_t bj = 0; bj < n_balls; ++bj) {
+        if (bj == bi) continue;
+        order[n_order++] = {squared_distance(balls[bj], xi), static_cast<std::uint32_t>(bj)};
+      }
+      std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n_order));
       std::size_t n = 3;
       poly[0] = c0;
       poly[1] = c1;
       poly[2] = c2;
-      for (std::uint32_t j : balls) {
-        if (j == i || n == 0) continue;
-        const Vec3& xj = samples_[j].position;
+      bool inside = false;
+      for (std::size_t oj = 0; oj < n_order && n > 0; ++oj) {
+        const Vec3& xj = balls[order[oj].second];
         // Keep |x - xi|^2 <= |x - xj|^2, i.e. 2 x.(xj - xi) <= |xj|^2 - |xi|^2.
         const Vec3 normal = (xj - xi) * 2.0;
         const double offset = squared_norm(xj) - squared_norm(xi);
         std::size_t m = 0;
+        bool cut = false;
         for (std::size_t k = 0; k < n; ++k) {
           const Vec3& a = poly[k];
           const Vec3& b = poly[(k + 1) % n];
           const double da = dot(a, normal) - offset;
           const double db = dot(b, normal) - offset;
-          if (da <= 0.0) clipped[m++] = a;
+          if (da <= 0.0) {
+            clipped[m++] = a;
+          } else {
+            cut = true;
+          }
           if ((da < 0.0 && db > 0.0) || (da > 0.0 && db < 0.0)) clipped[m++] = a + (b - a) * (da / (da - db));
         }
+        if (!cut) continue;  // the polygon is unchanged
         n = m;
         std::copy_n(clipped.begin(), n, poly.begin());
+        inside = true;
+        for (std::size_t k = 0; k < n && inside; ++k) inside = squared_distance(poly[k], xi) < radius2_;
+        if (inside) break;  // further clipping keeps it inside ball i
       }
+      if (inside) continue;
       for (std::size_t k = 0; k < n; ++k) {
         if (!(squared_distance(poly[k], xi) < radius2_)) return false;
       }
@@ -261,8 +342,8 @@ class LevelSampler {
   }
 
   std::uint32_t disk_holding(std::uint32_t face, const Vec3& x) const {
-    for (std::uint32_t s : disks_[face]) {
-      if (squared_distance(samples_[s].position, x) < radius2_) return s;
+    for (const Ball& ball : disks_[face]) {
+      if (squared_distance(ball.p, x) < radius2_) return ball.id;
     }
     return Vertex::invalid_index;
   }
@@ -334,14 +415,14 @@ class LevelSampler {
   bool try_insert(const SurfacePoint& where, std::uint32_t level, SamplingLevel& info) {
     const Vec3 q = point(where.face, where.u, where.v);
     // q must lie in no existing sample's neighbourhood ...
-    for (std::uint32_t s : disks_[where.face]) {
-      if (squared_distance(samples_[s].position, q) < radius2_) return false;
+    for (const Ball& ball : disks_[where.face]) {
+      if (squared_distance(ball.p, q) < radius2_) return false;
     }
     // ... and its own neighbourhood must hold no sample.
     const std::vector<std::uint32_t>& reach = query_.faces_within(q, where.face, radius_);
     for (std::uint32_t g : reach) {
       for (std::uint32_t s : samples_in_face_[g]) {
-        if (squared_distance(samples_[s].position, q) < radius2_) {
+        if (squared_distance(pos_[s], q) < radius2_) {
           ++info.asymmetric_rejections;
           return false;
         }
@@ -354,8 +435,9 @@ class LevelSampler {
     smp.level = level;
     smp.radius = radius_;
     samples_.push_back(smp);
+    pos_.push_back(q);
     samples_in_face_[where.face].push_back(id);
-    for (std::uint32_t g : reach) disks_[g].push_back(id);
+    for (std::uint32_t g : reach) disks_[g].push_back({q, id});
     return true;
   }
 
@@ -364,8 +446,11 @@ class LevelSampler {
   std::vector<std::vector<std::uint32_t>>& samples_in_face_;
   const std::vector<FaceGeometry>& geometry_;
   const SamplingOptions& options_;
+  std::shared_ptr<const FaceAdjacency> adjacency_;
   NeighborhoodQuery query_;
-  std::vector<std::vector<std::uint32_t>> disks_;
+  tbb::enumerable_thread_specific<NeighborhoodQuery> queries_;
+  std::vector<std::vector<Ball>> disks_;
+  std::vector<Vec3> pos_;  // samples_[s].position, contiguous
   double radius_ = 0.0;
   double radius2_ = 0.0;
   double blocked_cover_ = 0.0;
@@ -374,7 +459,8 @@ class LevelSampler {
 // Orders the new samples [begin, end) of one level by the inflating-neighbourhood process
 // of §6.3 and sets their alpha. Returns the permutation (indices into samples) in graded
 // order and counts the samples no conflict removed (alpha set to the limit).
-std::vector<std::uint32_t> grade_level(const TriangleMesh& mesh, std::vector<Sample>& samples,
+std::vector<std::uint32_t> grade_level(const TriangleMesh& mesh, const std::shared_ptr<const FaceAdjacency>& adjacency,
+                                       std::vector<Sample>& samples,
                                        const std::vector<std::vector<std::uint32_t>>& samples_in_face,
                                        std::uint32_t begin, std::uint32_t end, double limit, bool coarsest,
                                        std::size_t& ungraded) {
@@ -391,28 +477,31 @@ std::vector<std::uint32_t> grade_level(const TriangleMesh& mesh, std::vector<Sam
   const bool bounded = !coarsest;  // on level 1 every sample is new
   const PointGrid grid(positions, new_ids, limit);
   const double limit2 = limit * limit;
+  const double limit2_margin = limit2 * (1.0 + 1e-9);
   // Conflicts are collected in parallel by fixed chunks of a; they are sorted afterwards.
   constexpr std::uint32_t chunk = 256;
   const std::uint32_t n_chunks = (end + chunk - 1) / chunk;
   std::vector<std::vector<Conflict>> found(n_chunks);
-  tbb::enumerable_thread_specific<NeighborhoodQuery> queries([&mesh] { return NeighborhoodQuery(mesh); });
+  tbb::enumerable_thread_specific<NeighborhoodQuery> queries([&] { return NeighborhoodQuery(mesh, adjacency); });
   tbb::parallel_for(std::uint32_t{0}, n_chunks, [&](std::uint32_t c) {
   NeighborhoodQuery& query = queries.local();
   std::vector<Conflict>& conflicts = found[c];
   for (std::uint32_t a = c * chunk; a < std::min(end, (c + 1) * chunk); ++a) {
     const Sample& sa = samples[a];
     if (bounded && !is_new(a)) {
-      bool near = false;
-      grid.for_each_near(sa.position, [&](std::uint32_t b) {
-        near = near || squared_distance(sa.position, positions[b]) < limit2;
-      });
+      const bool near = grid.any_near(
+          sa.position, [&](std::uint32_t b) { return squared_distance(sa.position, positions[b]) < limit2; });
       if (!near) continue;
     }
     for (const auto& [face, enter] : query.entry_radii(sa.position, sa.where.face, limit)) {
       for (std::uint32_t b : samples_in_face[face]) {
-        if (b == a || b >= end) continue;
+        if (b >= end) break;  // samples_in_face is in increasing sample order
+        if (b == a) continue;
         if (!is_new(a) && !is_new(b)) continue;
-        const double d = std::max(enter, distance(sa.position, samples[b].position));
+        // Squared prefilter with a margin; the exact test below decides.
+        const double d2 = squared_distance(sa.position, positions[b]);
+        if (!(d2 < limit2_margin)) continue;
+        const double d = std::max(enter, std::sqrt(d2));
         if (!(d < limit)) continue;
         // a's inflating neighbourhood reaches b at radius d: the reached new sample goes.
         const std::uint32_t victim = is_new(b) ? b : a;
@@ -529,9 +618,11 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
   std::vector<Sample> samples;
   std::vector<std::vector<std::uint32_t>> samples_in_face(mesh.n_faces());
   std::vector<std::uint32_t> level_begin;
+  std::shared_ptr<const FaceAdjacency> adjacency;
   {
     const auto t0 = Clock::now();
     LevelSampler sampler(mesh, samples, samples_in_face, geometry, options);
+    adjacency = sampler.adjacency();
     for (std::uint32_t w = 1; w <= n_levels; ++w) {
       const double r = finest * std::pow(options.ratio, -static_cast<double>(n_levels - w));
       level_begin.push_back(static_cast<std::uint32_t>(samples.size()));
@@ -562,7 +653,7 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
       const std::uint32_t begin = level_begin[w - 1];
       const std::uint32_t end = level_begin[w];
       const std::vector<std::uint32_t> order =
-          grade_level(mesh, samples, samples_in_face, begin, end, limit, w == 1, result.levels[w - 1].ungraded);
+          grade_level(mesh, adjacency, samples, samples_in_face, begin, end, limit, w == 1, result.levels[w - 1].ungraded);
       const double beta = w == 1 ? std::numeric_limits<double>::infinity() : limit;
       for (std::uint32_t s = begin; s < end; ++s) samples[s].beta = beta;
       graded.insert(graded.end(), order.begin(), order.end());

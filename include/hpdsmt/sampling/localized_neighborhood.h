@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -25,10 +26,21 @@ namespace hpdsmt {
 /// Distance from p to the segment [a, b].
 double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b);
 
+/// Flat face adjacency of a mesh for the floods: for face f and its k-th halfedge h (from
+/// halfedge(f), following next), neighbor[3f+k] is the face across h (or invalid) and
+/// corner[3f+k] is from_vertex(h). Immutable once built; share it between queries.
+struct FaceAdjacency {
+  explicit FaceAdjacency(const TriangleMesh& mesh);
+  std::vector<std::uint32_t> neighbor;
+  std::vector<std::uint32_t> corner;
+};
+
 /// Reusable flood state for one mesh (not thread-safe: one per thread).
 class NeighborhoodQuery {
  public:
   explicit NeighborhoodQuery(const TriangleMesh& mesh);
+  /// Shares a precomputed adjacency of `mesh` (cheap to construct, e.g. one per thread).
+  NeighborhoodQuery(const TriangleMesh& mesh, std::shared_ptr<const FaceAdjacency> adjacency);
 
   /// Faces of N_r(center), center being a point of `start_face`; flood order, start first.
   /// The reference stays valid until the next query.
@@ -45,6 +57,7 @@ class NeighborhoodQuery {
   bool next_generation();
 
   const TriangleMesh& mesh_;
+  std::shared_ptr<const FaceAdjacency> adjacency_;
   std::vector<std::uint32_t> stamp_;
   std::uint32_t generation_ = 0;
   std::vector<std::uint32_t> faces_;
