@@ -50,7 +50,9 @@ int run_build(BuildArgs& args) {
   meta["options"] = {{"ratio", args.sampling.ratio},
                      {"finest_radius", args.sampling.finest_radius},
                      {"seed", args.sampling.seed},
-                     {"enforce_shape_bound", args.build.enforce_shape_bound}};
+                     {"enforce_shape_bound", args.build.enforce_shape_bound},
+                     {"dense_steps", args.build.dense_subdivisions}};
+  meta["initial_mesh"] = s.initial_from_clustering ? "LRDC of the dense clustering (D_h)" : "restricted Delaunay";
   meta["finest_radius"] = sampling.finest_radius;
   meta["coarsest_radius"] = sampling.coarsest_radius;
   meta["levels"] = sampling.levels.size();
@@ -108,6 +110,11 @@ Runner add_build_command(CLI::App& app) {
       ->default_val(0.0)
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--seed", args->sampling.seed, "Random seed")->default_val(1);
+  sub->add_option("--dense-steps", args->build.dense_subdivisions,
+                  "sqrt3 steps from T_0 to the dense mesh (2 as in the paper; 4 resolves the Voronoi cells "
+                  "better: smaller drain, about 10x slower)")
+      ->default_val(2)
+      ->check(CLI::Range(1, 6));
   sub->add_option("--threads", args->threads, "Worker threads (0: all cores)")->default_val(0)->check(CLI::NonNegativeNumber);
   sub->add_flag("--json", args->json, "Print a JSON report on stdout");
   sub->add_flag("-q,--quiet", args->quiet, "No progress bar");

@@ -13,6 +13,7 @@
 #include "hpdsmt/mesh/sqrt3_subdivision.h"
 #include "hpdsmt/metrics/quality_bounds.h"
 #include "hpdsmt/metrics/triangle_quality.h"
+#include "hpdsmt/mesh/validation.h"
 #include "hpdsmt/mt/restricted_delaunay.h"
 
 namespace hpdsmt {
@@ -208,18 +209,37 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   t0 = Clock::now();
   report_progress(options.progress, "dense mesh", 0.0);
   TriangleMesh dense = TriangleMesh::from_soup(rdt.triangulation);
-  (void)sqrt3_subdivide(dense);
-  (void)sqrt3_subdivide(dense);
+  for (int step = 0; step < options.dense_subdivisions; ++step) (void)sqrt3_subdivide(dense);
   stats.dense_vertices = dense.n_vertices();
   stats.dense_triangles = dense.n_faces();
   Clustering clusters(dense, n);
   stats.seconds_dense = seconds_since(t0);
 
-  // Root node and T_0.
+  // Root node and T_0. The LRDC read from the clustering, D_h, is the paper's T_0 ("a new
+  // copy of D_h", §6.4.2), isomorphic to the RDT when the dense mesh resolves the Voronoi
+  // cells; where it does not, starting from D_h keeps C and D in step (cond_1) from the
+  // start. It is used when it is a closed manifold with the input's topology; the RDT
+  // otherwise.
   t0 = Clock::now();
   mt.nodes.push_back({none, 0, 0.0, 0.0, 0.0});
   Combination current(n);
-  for (const Triangle& t : rdt.triangulation.triangles) current.add(mt, canonical({t[0], t[1], t[2]}), 0);
+  std::vector<Tri> initial;
+  {
+    std::vector<std::uint32_t> all(dense.n_vertices());
+    for (std::uint32_t v = 0; v < all.size(); ++v) all[v] = v;
+    initial = delaunay_triangles_near(dense, clusters, all);
+    TriangleSoup dh;
+    dh.points = points;
+    for (const Tri& t : initial) dh.triangles.push_back(t);
+    const TopologyReport topo = analyze_topology(dh);
+    stats.initial_from_clustering = topo.is_closed_connected_oriented_manifold() && topo.isolated_vertices == 0 &&
+                                    topo.euler_characteristic == rdt.topology.euler_characteristic;
+    if (!stats.initial_from_clustering) {
+      initial.clear();
+      for (const Triangle& t : rdt.triangulation.triangles) initial.push_back(canonical({t[0], t[1], t[2]}));
+    }
+  }
+  for (const Tri& t : initial) current.add(mt, t, 0);
   stats.root_triangles = mt.triangles.size();
 
   const double bound = aspect_ratio_bound(sampling.ratio) * (1.0 + 1e-9);

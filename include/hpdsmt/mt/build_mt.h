@@ -23,6 +23,8 @@ struct BuildOptions {
   /// Refuse a removal whose new triangles have an aspect ratio above the bound of the ratio
   /// (Proposition 4); off keeps the paper's plain Algorithm 1.
   bool enforce_shape_bound = true;
+  /// sqrt3 steps from T_0 to the dense mesh M_d (the paper uses two).
+  int dense_subdivisions = 2;
   ProgressCallback progress;
 };
 
@@ -35,6 +37,7 @@ struct BuildStats {
   std::size_t kept_topology = 0;     ///< cond_2 failed: a neighbour would lose the disk property
   std::size_t kept_not_disk = 0;     ///< the new triangles do not fill the hole (LM1)
   std::size_t kept_shape = 0;        ///< a new triangle would break the shape bound
+  bool initial_from_clustering = false;  ///< T_0 = D_h of the clustering (else the RDT)
   std::size_t root_triangles = 0;
   std::size_t drain_triangles = 0;
   double seconds_initial = 0.0;
