@@ -1,21 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hpdsmt/mt/restricted_delaunay.h"
 
-// GCC 12 reports a false "potential null pointer dereference" inside CGAL's TDS once
-// inlined here (-Wnull-dereference is a project warning); silence it for CGAL's code only.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wnull-dereference"
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/Cartesian_converter.h>
-#include <CGAL/Delaunay_triangulation_3.h>
-#include <CGAL/Delaunay_triangulation_cell_base_3.h>
-#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Triangulation_cell_base_with_info_3.h>
-#include <CGAL/Triangulation_vertex_base_with_info_3.h>
-#pragma GCC diagnostic pop
 
 #include <algorithm>
 #include <array>
@@ -27,22 +15,13 @@
 #include <string>
 #include <utility>
 
+#include "geometry/delaunay_3.h"
 #include "hpdsmt/mesh/exceptions.h"
 
 namespace hpdsmt {
 namespace {
 
-using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Point = Kernel::Point_3;
-using ExactKernel = CGAL::Exact_predicates_exact_constructions_kernel;
-using ToExact = CGAL::Cartesian_converter<Kernel, ExactKernel>;
-// Vertex info: the index of the point (the first of its coincident copies).
-// Cell info: the index of the cell's circumcenter (finite cells only).
-using VertexBase = CGAL::Triangulation_vertex_base_with_info_3<std::uint32_t, Kernel>;
-using CellBase = CGAL::Triangulation_cell_base_with_info_3<std::uint32_t, Kernel,
-                                                            CGAL::Delaunay_triangulation_cell_base_3<Kernel>>;
-using Tds = CGAL::Triangulation_data_structure_3<VertexBase, CellBase>;
-using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
+using namespace delaunay_detail;  // NOLINT(google-build-using-namespace): internal CGAL adapter
 
 using SurfaceTriangles = std::vector<Kernel::Triangle_3>;
 using Primitive = CGAL::AABB_triangle_primitive<Kernel, SurfaceTriangles::const_iterator>;
@@ -50,35 +29,6 @@ using AabbTraits = CGAL::AABB_traits<Kernel, Primitive>;
 using AabbTree = CGAL::AABB_tree<AabbTraits>;
 
 constexpr std::uint32_t no_index = std::numeric_limits<std::uint32_t>::max();
-
-bool lex_less(const Vec3& a, const Vec3& b) {
-  if (a.x != b.x) return a.x < b.x;
-  if (a.y != b.y) return a.y < b.y;
-  return a.z < b.z;
-}
-
-Vec3 to_vec3(const Point& p) { return {p.x(), p.y(), p.z()}; }
-Point to_point(const Vec3& p) { return {p.x, p.y, p.z}; }
-
-// Circumcenter of the tetrahedron q (corners in lexicographic order, so the result does not
-// depend on the cell's vertex order). Same rule as sampling/local_feature_size.cpp: flat
-// cells, common on surface samples (nearly cospherical neighbours), get wildly wrong
-// double-precision centres, so below the threshold they are constructed exactly (lazily).
-Vec3 circumcenter(const std::array<Vec3, 4>& q, const ToExact& to_exact) {
-  const Vec3 a = q[1] - q[0];
-  const Vec3 b = q[2] - q[0];
-  const Vec3 c = q[3] - q[0];
-  const Vec3 bc = cross(b, c);
-  const Vec3 ca = cross(c, a);
-  const Vec3 ab = cross(a, b);
-  const double det = dot(a, bc);
-  if (std::abs(det) > 1e-6 * norm(a) * norm(b) * norm(c)) {
-    return q[0] + (squared_norm(a) * bc + squared_norm(b) * ca + squared_norm(c) * ab) / (2.0 * det);
-  }
-  const ExactKernel::Point_3 e = CGAL::circumcenter(to_exact(to_point(q[0])), to_exact(to_point(q[1])),
-                                                    to_exact(to_point(q[2])), to_exact(to_point(q[3])));
-  return {CGAL::to_double(e.x()), CGAL::to_double(e.y()), CGAL::to_double(e.z())};
-}
 
 // Indices of the first point of every group of coincident points, in lexicographic order of
 // position; `duplicates` receives how many points were left out.

@@ -1,19 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hpdsmt/sampling/local_feature_size.h"
 
-// GCC 12 reports a false "potential null pointer dereference" inside CGAL's TDS once
-// inlined here (-Wnull-dereference is a project warning); silence it for CGAL's code only.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wnull-dereference"
-#include <CGAL/Delaunay_triangulation_3.h>
-#include <CGAL/Delaunay_triangulation_cell_base_3.h>
-#include <CGAL/Cartesian_converter.h>
-#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Triangulation_cell_base_with_info_3.h>
-#include <CGAL/Triangulation_vertex_base_with_info_3.h>
-#pragma GCC diagnostic pop
-
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -23,34 +10,15 @@
 #include <string>
 #include <utility>
 
+#include "geometry/delaunay_3.h"
 #include "hpdsmt/mesh/exceptions.h"
 
 namespace hpdsmt {
 namespace {
 
-using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Point = Kernel::Point_3;
-// Circumcenters of flat cells are constructed with a lazy exact kernel (see circumcenter).
-using ExactKernel = CGAL::Exact_predicates_exact_constructions_kernel;
-using ToExact = CGAL::Cartesian_converter<Kernel, ExactKernel>;
-// Vertex info: the index of the group of coincident mesh vertices it stands for.
-// Cell info: the index of the cell's circumcenter (finite cells only).
-using VertexBase = CGAL::Triangulation_vertex_base_with_info_3<std::uint32_t, Kernel>;
-using CellBase = CGAL::Triangulation_cell_base_with_info_3<std::uint32_t, Kernel,
-                                                            CGAL::Delaunay_triangulation_cell_base_3<Kernel>>;
-using Tds = CGAL::Triangulation_data_structure_3<VertexBase, CellBase>;
-using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
+using namespace delaunay_detail;  // NOLINT(google-build-using-namespace): internal CGAL adapter
 
 constexpr double infinity = std::numeric_limits<double>::infinity();
-
-bool lex_less(const Vec3& a, const Vec3& b) {
-  if (a.x != b.x) return a.x < b.x;
-  if (a.y != b.y) return a.y < b.y;
-  return a.z < b.z;
-}
-
-Vec3 to_vec3(const Point& p) { return {p.x(), p.y(), p.z()}; }
-Point to_point(const Vec3& p) { return {p.x, p.y, p.z}; }
 
 // Sums vectors in lexicographic order, so that the floating-point result does not depend
 // on the order in which the contributions were found (vertex numbering, cell layout).
@@ -67,28 +35,6 @@ Vec3 canonical_area_normal(const Vec3& a, const Vec3& b, const Vec3& c) {
   if (lex_less(b, a) && !lex_less(c, b)) return cross(c - b, a - b);  // b first: (b, c, a)
   if (lex_less(c, a) && lex_less(c, b)) return cross(a - c, b - c);   // c first: (c, a, b)
   return cross(b - a, c - a);
-}
-
-// Circumcenter of the tetrahedron q (corners in a canonical order). Grids and symmetric
-// shapes are full of nearly cospherical points whose flat Delaunay cells get wildly wrong
-// double-precision circumcenters (spurious far poles). In double precision the error is at
-// most a few ulps of |a| |b| |c| on the determinant; above the threshold below that bounds
-// the error of the centre by ~1e-9 of the cell's edge length. Flatter cells are
-// constructed exactly (lazily: intervals first) and rounded.
-Vec3 circumcenter(const std::array<Vec3, 4>& q, const ToExact& to_exact) {
-  const Vec3 a = q[1] - q[0];
-  const Vec3 b = q[2] - q[0];
-  const Vec3 c = q[3] - q[0];
-  const Vec3 bc = cross(b, c);
-  const Vec3 ca = cross(c, a);
-  const Vec3 ab = cross(a, b);
-  const double det = dot(a, bc);
-  if (std::abs(det) > 1e-6 * norm(a) * norm(b) * norm(c)) {
-    return q[0] + (squared_norm(a) * bc + squared_norm(b) * ca + squared_norm(c) * ab) / (2.0 * det);
-  }
-  const ExactKernel::Point_3 e = CGAL::circumcenter(to_exact(to_point(q[0])), to_exact(to_point(q[1])),
-                                                    to_exact(to_point(q[2])), to_exact(to_point(q[3])));
-  return {CGAL::to_double(e.x()), CGAL::to_double(e.y()), CGAL::to_double(e.z())};
 }
 
 double percentile(const std::vector<double>& sorted, double q) {

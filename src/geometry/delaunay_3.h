@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Internal: the CGAL 3D Delaunay triangulation shared by the local feature size estimate
+// (sampling/) and the restricted Delaunay triangulation (mt/), and the robust circumcenter
+// both use for Voronoi vertices. CGAL types stay in src/, never in public headers.
+#pragma once
+
+// GCC 12 reports a false "potential null pointer dereference" inside CGAL's TDS once
+// inlined (-Wnull-dereference is a project warning); silence it for CGAL's code only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wnull-dereference"
+#include <CGAL/Cartesian_converter.h>
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Delaunay_triangulation_cell_base_3.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_cell_base_with_info_3.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
+#pragma GCC diagnostic pop
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include "hpdsmt/mesh/vec3.h"
+
+namespace hpdsmt::delaunay_detail {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+// Circumcenters of flat cells are constructed with a lazy exact kernel (see circumcenter).
+using ExactKernel = CGAL::Exact_predicates_exact_constructions_kernel;
+using ToExact = CGAL::Cartesian_converter<Kernel, ExactKernel>;
+// Vertex info: the index of the point. Cell info: the index of the cell's circumcenter.
+using VertexBase = CGAL::Triangulation_vertex_base_with_info_3<std::uint32_t, Kernel>;
+using CellBase = CGAL::Triangulation_cell_base_with_info_3<std::uint32_t, Kernel,
+                                                            CGAL::Delaunay_triangulation_cell_base_3<Kernel>>;
+using Tds = CGAL::Triangulation_data_structure_3<VertexBase, CellBase>;
+using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
+
+inline bool lex_less(const Vec3& a, const Vec3& b) {
+  if (a.x != b.x) return a.x < b.x;
+  if (a.y != b.y) return a.y < b.y;
+  return a.z < b.z;
+}
+
+inline Vec3 to_vec3(const Point& p) { return {p.x(), p.y(), p.z()}; }
+inline Point to_point(const Vec3& p) { return {p.x, p.y, p.z}; }
+
+// Circumcenter of the tetrahedron q (corners in a canonical order, so the result does not
+// depend on the cell's vertex order). Grids and symmetric shapes are full of nearly
+// cospherical points whose flat Delaunay cells get wildly wrong double-precision
+// circumcenters (spurious far poles). In double precision the error is at most a few ulps
+// of |a| |b| |c| on the determinant; above the threshold below that bounds the error of the
+// centre by ~1e-9 of the cell's edge length. Flatter cells are constructed exactly (lazily:
+// intervals first) and rounded.
+inline Vec3 circumcenter(const std::array<Vec3, 4>& q, const ToExact& to_exact) {
+  const Vec3 a = q[1] - q[0];
+  const Vec3 b = q[2] - q[0];
+  const Vec3 c = q[3] - q[0];
+  const Vec3 bc = cross(b, c);
+  const Vec3 ca = cross(c, a);
+  const Vec3 ab = cross(a, b);
+  const double det = dot(a, bc);
+  if (std::abs(det) > 1e-6 * norm(a) * norm(b) * norm(c)) {
+    return q[0] + (squared_norm(a) * bc + squared_norm(b) * ca + squared_norm(c) * ab) / (2.0 * det);
+  }
+  const ExactKernel::Point_3 e = CGAL::circumcenter(to_exact(to_point(q[0])), to_exact(to_point(q[1])),
+                                                    to_exact(to_point(q[2])), to_exact(to_point(q[3])));
+  return {CGAL::to_double(e.x()), CGAL::to_double(e.y()), CGAL::to_double(e.z())};
+}
+
+}  // namespace hpdsmt::delaunay_detail
