@@ -18,12 +18,7 @@ struct RunResult {
   std::string out, err;
 };
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using hpdsmt::test::read_file;
 
 RunResult run(const std::string& args) {
   static int counter = 0;
@@ -37,8 +32,8 @@ RunResult run(const std::string& args) {
   const int status = std::system(cmd.c_str());
   RunResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = slurp(stem + ".out");
-  r.err = slurp(stem + ".err");
+  r.out = read_file(stem + ".out");
+  r.err = read_file(stem + ".err");
   return r;
 }
 
@@ -49,10 +44,7 @@ std::string quoted(const std::filesystem::path& p) {
   return q;
 }
 
-void write_text(const std::filesystem::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
+using hpdsmt::test::write_file;
 
 const std::filesystem::path default_mesh = std::filesystem::path(HPDSMT_SOURCE_DIR) / "data" / "trefoil.off";
 
@@ -192,7 +184,7 @@ TEST(Cli, BrokenFilesGiveCleanErrors) {
   EXPECT_NE(r.err.find("missing.off"), std::string::npos) << r.err;
 
   const auto truncated = dir / "truncated.off";
-  write_text(truncated, "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n");
+  write_file(truncated, "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n");
   r = run("info --json " + quoted(truncated));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_TRUE(r.out.empty()) << r.out;
@@ -200,13 +192,13 @@ TEST(Cli, BrokenFilesGiveCleanErrors) {
   EXPECT_EQ(r.err.rfind("hpdsmt: error: ", 0), 0u) << r.err;
 
   const auto nan = dir / "nan.off";
-  write_text(nan, "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n");
+  write_file(nan, "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n");
   r = run("stats " + quoted(nan));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("nan.off"), std::string::npos) << r.err;
 
   const auto garbage = dir / "garbage.ply";
-  write_text(garbage, std::string("\x7f\x45\x4c\x46\x02\x01\x01\x00garbage", 15));
+  write_file(garbage, std::string("\x7f\x45\x4c\x46\x02\x01\x01\x00garbage", 15));
   r = run("info " + quoted(garbage));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("garbage.ply"), std::string::npos) << r.err;
@@ -215,7 +207,7 @@ TEST(Cli, BrokenFilesGiveCleanErrors) {
 TEST(Cli, NonManifoldMeshIsReportedNotRefused) {
   const auto dir = hpdsmt::test::scratch_dir("cli_bowtie");
   const auto bowtie = dir / "bowtie.off";
-  write_text(bowtie, "OFF\n5 2 0\n0 0 0\n1 0 0\n1 1 0\n-1 0 0\n-1 -1 0\n3 0 1 2\n3 0 3 4\n");
+  write_file(bowtie, "OFF\n5 2 0\n0 0 0\n1 0 0\n1 1 0\n-1 0 0\n-1 -1 0\n3 0 1 2\n3 0 3 4\n");
   const RunResult r = run("info --json " + quoted(bowtie));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -236,8 +228,8 @@ TEST(Cli, SampleWritesADeterministicGradedPly) {
   ASSERT_TRUE(std::filesystem::exists(a));
   r = run("sample " + quoted(default_mesh) + " -o " + quoted(b) + " --seed 7 -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(slurp(a), slurp(b)) << "same input, options and seed must give the same file";
-  const std::string ply = slurp(a);
+  EXPECT_EQ(read_file(a), read_file(b)) << "same input, options and seed must give the same file";
+  const std::string ply = read_file(a);
   const std::string header = ply.substr(0, ply.find("end_header"));
   for (const char* prop : {"x", "y", "z", "level", "radius", "alpha", "beta", "face", "u", "v"}) {
     EXPECT_NE(header.find(std::string(" ") + prop + "\n"), std::string::npos) << prop << " missing in\n" << header;
@@ -253,13 +245,13 @@ TEST(Cli, SampleWritesADeterministicGradedPly) {
   EXPECT_NEAR(levels.back()["radius"].get<double>(), j["finest_radius"].get<double>(), 1e-12);
   r = run("sample " + quoted(default_mesh) + " -o " + quoted(b) + " --seed 8 -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(slurp(a), slurp(b));
+  EXPECT_NE(read_file(a), read_file(b));
 }
 
 TEST(Cli, SampleRefusesOpenMeshesAndWritesNothing) {
   const auto dir = hpdsmt::test::scratch_dir("cli_sample_open");
   const auto open = dir / "open.off";
-  write_text(open, "OFF\n4 3 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n");
+  write_file(open, "OFF\n4 3 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n");
   const auto out = dir / "out.ply";
   RunResult r = run("sample " + quoted(open) + " -o " + quoted(out));
   EXPECT_EQ(r.exit_code, 1);
@@ -287,7 +279,7 @@ TEST(Cli, BuildWritesAValidatedMtAndRefusesOpenMeshes) {
   EXPECT_EQ(j["nodes"].get<std::size_t>(), j["removed"].get<std::size_t>() + 2);  // root + removals + drain
   EXPECT_LT(j["drain_triangles"].get<std::size_t>(), j["root_triangles"].get<std::size_t>());
   const auto open = dir / "open.off";
-  write_text(open, "OFF\n4 3 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n");
+  write_file(open, "OFF\n4 3 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n");
   const auto out = dir / "open.hmt";
   r = run("build " + quoted(open) + " -o " + quoted(out));
   EXPECT_EQ(r.exit_code, 1);

@@ -32,22 +32,8 @@ inline fs::path scratch_dir(const std::string& name) {
   return ::hpdsmt::test::scratch_dir("io/" + name);
 }
 
-inline void write_file(const fs::path& file, std::string_view bytes) {
-  std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  ASSERT_TRUE(out.good()) << "cannot write " << file;
-}
-
-inline std::string read_file(const fs::path& file) {
-  std::string bytes;
-  std::FILE* f = std::fopen(file.string().c_str(), "rb");
-  if (f == nullptr) return bytes;
-  char buffer[65536];
-  std::size_t got = 0;
-  while ((got = std::fread(buffer, 1, sizeof buffer, f)) > 0) bytes.append(buffer, got);
-  std::fclose(f);
-  return bytes;
-}
+using ::hpdsmt::test::read_file;
+using ::hpdsmt::test::write_file;
 
 /// Big-endian int32 / float32 bytes, for hand-made binary OFF files.
 inline void put_be32(std::string& out, std::uint32_t v) {

@@ -31,23 +31,6 @@ fs::path scratch(const std::string& name) {
   return ::hpdsmt::test::scratch_dir("mt/hmt_" + name);
 }
 
-void write_bytes(const fs::path& file, std::string_view bytes) {
-  std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  ASSERT_TRUE(out.good()) << "cannot write " << file;
-}
-
-std::string read_bytes(const fs::path& file) {
-  std::string bytes;
-  std::FILE* f = std::fopen(file.string().c_str(), "rb");
-  if (f == nullptr) return bytes;
-  char buffer[65536];
-  std::size_t got = 0;
-  while ((got = std::fread(buffer, 1, sizeof buffer, f)) > 0) bytes.append(buffer, got);
-  std::fclose(f);
-  return bytes;
-}
-
 // An independent, bitwise CRC-32 (IEEE 802.3), to check the library's table-driven one.
 std::uint32_t crc32(std::string_view bytes) {
   std::uint32_t c = 0xFFFFFFFFU;
@@ -241,7 +224,7 @@ bool identical(const MultiTriangulation& a, const MultiTriangulation& b) {
 
 /// The message of the IoError that reading `bytes` throws (empty, with a test failure, if none).
 std::string read_error(const fs::path& file, std::string_view bytes) {
-  write_bytes(file, bytes);
+  ::hpdsmt::test::write_file(file, bytes);
   try {
     (void)read_hmt(file);
   } catch (const IoError& e) {
@@ -256,7 +239,7 @@ std::string read_error(const fs::path& file, std::string_view bytes) {
 std::string sample_file_bytes(const fs::path& dir) {
   const fs::path file = dir / "sample.hmt";
   write_hmt(sample_mt(), file);
-  return read_bytes(file);
+  return ::hpdsmt::test::read_file(file);
 }
 
 }  // namespace
@@ -273,7 +256,7 @@ TEST(HmtFile, RoundTripIsBitExact) {
   EXPECT_EQ(back.metadata_json, R"({"seed":1})");
   // Writing what was read gives the same bytes: the format is deterministic.
   write_hmt(back, dir / "b.hmt");
-  EXPECT_EQ(read_bytes(dir / "a.hmt"), read_bytes(dir / "b.hmt"));
+  EXPECT_EQ(::hpdsmt::test::read_file(dir / "a.hmt"), ::hpdsmt::test::read_file(dir / "b.hmt"));
 }
 
 TEST(HmtFile, MinimalMtAndUnicodeMetadataRoundTrip) {
@@ -336,7 +319,7 @@ TEST(HmtFile, EveryFlippedByteIsRefused) {
   const auto check = [&](std::size_t at, unsigned char mask) {
     std::string bad = good;
     bad[at] = static_cast<char>(static_cast<unsigned char>(bad[at]) ^ mask);
-    write_bytes(file, bad);
+    ::hpdsmt::test::write_file(file, bad);
     try {
       const MultiTriangulation mt = read_hmt(file);
       ADD_FAILURE() << "byte " << at << " xor " << int{mask} << " was accepted"
@@ -500,7 +483,7 @@ TEST(HmtFile, UnknownSectionsAreSkippedButChecked) {
   Image image = good;
   image.sections.insert(image.sections.begin() + 2, Image::Section{77, 2, "future"});
   image.sections.push_back(Image::Section{1000, 4096, ""});
-  write_bytes(file, image.serialize());
+  ::hpdsmt::test::write_file(file, image.serialize());
   EXPECT_TRUE(identical(read_hmt(file), sample_mt()));
 
   std::string bytes = image.serialize();
@@ -518,7 +501,7 @@ TEST(HmtFile, UnusedBytesMustBeZero) {
   const Image image = Image::parse(sample_file_bytes(dir));
   const fs::path file = dir / "padded.hmt";
   std::string bytes = image.serialize(8);
-  write_bytes(file, bytes);
+  ::hpdsmt::test::write_file(file, bytes);
   EXPECT_TRUE(identical(read_hmt(file), sample_mt()));
   bytes[header_size(bytes) + 3] = 1;
   EXPECT_HAS(read_error(file, bytes), "outside every section is not zero");
@@ -557,7 +540,7 @@ TEST(HmtFile, WriteIntoMissingFolderThrowsAndLeavesNothing) {
 TEST(HmtFile, WriteReplacesAnExistingFileAtomically) {
   const fs::path dir = scratch("replace");
   const fs::path file = dir / "a.hmt";
-  write_bytes(file, std::string(100000, 'x'));
+  ::hpdsmt::test::write_file(file, std::string(100000, 'x'));
   write_hmt(sample_mt(), file);
   EXPECT_TRUE(identical(read_hmt(file), sample_mt()));
   MultiTriangulation other = sample_mt();

@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
+#include <string_view>
 
 namespace hpdsmt::test {
 
@@ -27,6 +30,25 @@ inline std::filesystem::path scratch_dir(const std::string& name) {
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   return p;
+}
+
+/// Writes bytes to a file (a test fails if it cannot).
+inline void write_file(const std::filesystem::path& file, std::string_view bytes) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  ASSERT_TRUE(out.good()) << "cannot write " << file;
+}
+
+/// The bytes of a file; empty when it cannot be opened.
+inline std::string read_file(const std::filesystem::path& file) {
+  std::string bytes;
+  std::FILE* f = std::fopen(file.string().c_str(), "rb");
+  if (f == nullptr) return bytes;
+  char buffer[65536];
+  std::size_t got = 0;
+  while ((got = std::fread(buffer, 1, sizeof buffer, f)) > 0) bytes.append(buffer, got);
+  std::fclose(f);
+  return bytes;
 }
 
 }  // namespace hpdsmt::test
