@@ -189,6 +189,30 @@ void write_property_values(io_detail::OutputFile& out, const std::vector<ScalarP
   }
 }
 
+// One ASCII line per point ("PREFIX x y z") and per triangle ("PREFIX a b c", indices
+// shifted by `first_index`): the body shared by the OFF and OBJ writers.
+void write_ascii_body(io_detail::OutputFile& out, const TriangleSoup& mesh, const char* point_prefix,
+                      const char* triangle_prefix, std::uint64_t first_index) {
+  for (const Vec3& p : mesh.points) {
+    out.write(point_prefix);
+    io_detail::append_double(out, p.x);
+    out.write(" ");
+    io_detail::append_double(out, p.y);
+    out.write(" ");
+    io_detail::append_double(out, p.z);
+    out.write("\n");
+  }
+  for (const Triangle& t : mesh.triangles) {
+    out.write(triangle_prefix);
+    io_detail::append_integer(out, std::uint64_t{t[0]} + first_index);
+    out.write(" ");
+    io_detail::append_integer(out, std::uint64_t{t[1]} + first_index);
+    out.write(" ");
+    io_detail::append_integer(out, std::uint64_t{t[2]} + first_index);
+    out.write("\n");
+  }
+}
+
 void write_off_unchecked(const TriangleSoup& mesh, const fs::path& file) {
   io_detail::OutputFile out(file);
   out.write("OFF\n");
@@ -196,47 +220,14 @@ void write_off_unchecked(const TriangleSoup& mesh, const fs::path& file) {
   out.write(" ");
   io_detail::append_integer(out, mesh.triangles.size());
   out.write(" 0\n");
-  for (const Vec3& p : mesh.points) {
-    io_detail::append_double(out, p.x);
-    out.write(" ");
-    io_detail::append_double(out, p.y);
-    out.write(" ");
-    io_detail::append_double(out, p.z);
-    out.write("\n");
-  }
-  for (const Triangle& t : mesh.triangles) {
-    out.write("3 ");
-    io_detail::append_integer(out, t[0]);
-    out.write(" ");
-    io_detail::append_integer(out, t[1]);
-    out.write(" ");
-    io_detail::append_integer(out, t[2]);
-    out.write("\n");
-  }
+  write_ascii_body(out, mesh, "", "3 ", 0);
   out.commit();
 }
 
 void write_obj_unchecked(const TriangleSoup& mesh, const fs::path& file) {
   io_detail::OutputFile out(file);
   out.write("# written by hpdsmt\n");
-  for (const Vec3& p : mesh.points) {
-    out.write("v ");
-    io_detail::append_double(out, p.x);
-    out.write(" ");
-    io_detail::append_double(out, p.y);
-    out.write(" ");
-    io_detail::append_double(out, p.z);
-    out.write("\n");
-  }
-  for (const Triangle& t : mesh.triangles) {
-    out.write("f ");
-    io_detail::append_integer(out, std::uint64_t{t[0]} + 1);
-    out.write(" ");
-    io_detail::append_integer(out, std::uint64_t{t[1]} + 1);
-    out.write(" ");
-    io_detail::append_integer(out, std::uint64_t{t[2]} + 1);
-    out.write("\n");
-  }
+  write_ascii_body(out, mesh, "v ", "f ", 1);  // OBJ indices start at 1
   out.commit();
 }
 
