@@ -9,8 +9,10 @@
 #include "hpdsmt/io/load_surface.h"
 #include "hpdsmt/mesh/exceptions.h"
 #include "hpdsmt/mt/build_mt.h"
+#include "hpdsmt/metrics/triangle_quality.h"
 #include "hpdsmt/mt/hmt_file.h"
 #include "hpdsmt/util/hash.h"
+#include "hpdsmt/util/memory.h"
 #include "hpdsmt/version.h"
 #include "progress_bar.h"
 
@@ -39,7 +41,9 @@ int run_build(BuildArgs& args) {
   ProgressBar bar(!args.quiet);
   args.sampling.progress = bar.callback();
   args.build.progress = bar.callback();
+  (void)reset_peak_rss();
   const SamplingResult sampling = sample_hierarchy(surface.mesh, args.sampling);
+  const std::size_t peak_sampling = peak_rss_bytes();
   BuildResult built = build_mt(surface.mesh, sampling, args.build);
   bar.finish();
   const std::string problem = check_mt(built.mt);
@@ -51,7 +55,9 @@ int run_build(BuildArgs& args) {
                      {"finest_radius", args.sampling.finest_radius},
                      {"seed", args.sampling.seed},
                      {"enforce_shape_bound", args.build.enforce_shape_bound},
-                     {"dense_steps", args.build.dense_subdivisions}};
+                     {"dense_steps", args.build.dense_subdivisions},
+                     {"refinement_levels", args.build.refinement_levels},
+                     {"conflicts_stay_in_clustering", args.build.conflicts_stay_in_clustering}};
   meta["initial_mesh"] = s.initial_from_clustering ? "LRDC of the dense clustering (D_h)" : "restricted Delaunay";
   meta["finest_radius"] = sampling.finest_radius;
   meta["coarsest_radius"] = sampling.coarsest_radius;
@@ -62,18 +68,48 @@ int run_build(BuildArgs& args) {
                   {"not_disk", s.kept_not_disk},
                   {"topology", s.kept_topology},
                   {"shape", s.kept_shape}};
+  {
+    // Over every triangle the MT holds (each appears in some front).
+    TriangleSoup all;
+    for (const MtSample& x : built.mt.samples) all.points.push_back(x.position);
+    for (const MtTriangle& t : built.mt.triangles) all.triangles.push_back(t.vertices);
+    const BoundViolations v = count_bound_violations(all, args.sampling.ratio);
+    double below30 = 0;
+    for (const MtTriangle& t : built.mt.triangles) {
+      if (min_angle_degrees(all.points[t.vertices[0]], all.points[t.vertices[1]], all.points[t.vertices[2]]) < 30.0)
+        below30 += 1;
+    }
+    meta["mt_quality"] = {{"triangles", v.triangles},
+                          {"violating_triangles", v.violating_triangles},
+                          {"above_aspect_ratio_bound", v.above_aspect_ratio_bound},
+                          {"below_min_angle_bound", v.below_min_angle_bound},
+                          {"above_max_angle_bound", v.above_max_angle_bound},
+                          {"share_min_angle_below_30", v.triangles ? below30 / static_cast<double>(v.triangles) : 0.0}};
+  }
   meta["nodes"] = built.mt.nodes.size();
   meta["arcs"] = built.mt.arcs.size();
   meta["triangles"] = built.mt.triangles.size();
   meta["root_triangles"] = s.root_triangles;
   meta["drain_triangles"] = s.drain_triangles;
-  meta["dense"] = {{"vertices", s.dense_vertices}, {"triangles", s.dense_triangles}};
+  meta["dense"] = {{"vertices", s.dense_vertices},
+                   {"triangles", s.dense_triangles},
+                   {"vertices_after_refinement", s.dense_vertices_final},
+                   {"triangles_after_refinement", s.dense_triangles_final}};
+  meta["cluster_refinement"] = {{"steps", s.refinements},
+                                {"removals_refined", s.refined_removals},
+                                {"removals_rescued", s.rescued_by_refinement},
+                                {"faces_refined", s.refined_faces}};
   meta["timings"] = {{"lfs", sampling.seconds_lfs},
                      {"sampling", sampling.seconds_sampling},
                      {"grading", sampling.seconds_grading},
                      {"initial_mesh", s.seconds_initial},
                      {"dense_mesh", s.seconds_dense},
                      {"decimation", s.seconds_decimation}};
+  constexpr double mib = 1024.0 * 1024.0;
+  meta["peak_memory_mib"] = {{"sampling", static_cast<double>(peak_sampling) / mib},
+                             {"initial_mesh", static_cast<double>(s.peak_bytes_initial) / mib},
+                             {"dense_mesh", static_cast<double>(s.peak_bytes_dense) / mib},
+                             {"decimation", static_cast<double>(s.peak_bytes_decimation) / mib}};
   built.mt.metadata_json = meta.dump();
   write_hmt(built.mt, args.output);
 
@@ -89,9 +125,15 @@ int run_build(BuildArgs& args) {
   std::printf("MT: %zu nodes, %zu arcs, %zu triangles; root %zu triangles, drain %zu triangles\n",
               built.mt.nodes.size(), built.mt.arcs.size(), built.mt.triangles.size(), s.root_triangles,
               s.drain_triangles);
-  std::printf("time: sampling %.2f s, initial mesh %.2f s, dense mesh %.2f s, decimation %.2f s\nwrote %s\n",
+  std::printf("cluster refinement: %zu steps, %zu of %zu refined removals rescued; dense mesh %zu -> %zu triangles\n",
+              s.refinements, s.rescued_by_refinement, s.refined_removals, s.dense_triangles, s.dense_triangles_final);
+  std::printf("time: sampling %.2f s, initial mesh %.2f s, dense mesh %.2f s, decimation %.2f s\n",
               sampling.seconds_lfs + sampling.seconds_sampling + sampling.seconds_grading, s.seconds_initial,
-              s.seconds_dense, s.seconds_decimation, args.output.c_str());
+              s.seconds_dense, s.seconds_decimation);
+  std::printf("peak memory: sampling %.0f MiB, initial mesh %.0f MiB, dense mesh %.0f MiB, decimation %.0f MiB\n",
+              static_cast<double>(peak_sampling) / mib, static_cast<double>(s.peak_bytes_initial) / mib,
+              static_cast<double>(s.peak_bytes_dense) / mib, static_cast<double>(s.peak_bytes_decimation) / mib);
+  std::printf("wrote %s\n", args.output.c_str());
   return 0;
 }
 
@@ -115,6 +157,15 @@ Runner add_build_command(CLI::App& app) {
                   "better: smaller drain, about 10x slower)")
       ->default_val(2)
       ->check(CLI::Range(1, 6));
+  sub->add_flag("!--no-shape-bound", args->build.enforce_shape_bound,
+                "Accept removals whose new triangles break the bounds of Proposition 4 (for experiments)");
+  sub->add_option("--refinement-levels", args->build.refinement_levels,
+                  "n_r: cluster refinement steps allowed per removal (§6.4.1; 0: none)")
+      ->default_val(4)
+      ->check(CLI::Range(0, 8));
+  sub->add_flag("!--conflicts-leave-clustering", args->build.conflicts_stay_in_clustering,
+                "The paper's literal Algorithm 1: a vertex that cannot be removed leaves the Voronoi clustering "
+                "D anyway, so its neighbours fail cond_1 (a larger drain)");
   sub->add_option("--threads", args->threads, "Worker threads (0: all cores)")->default_val(0)->check(CLI::NonNegativeNumber);
   sub->add_flag("--json", args->json, "Print a JSON report on stdout");
   sub->add_flag("-q,--quiet", args->quiet, "No progress bar");

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hpdsmt/mesh/sqrt3_subdivision.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -13,17 +14,22 @@ namespace {
 // Splits `faces` (all distinct and in range), then flips the old edges with both sides in
 // `faces`. `refined[f]` says whether old face f is in `faces`.
 Sqrt3Result refine_faces(TriangleMesh& mesh, const std::vector<Face>& faces,
-                         const std::vector<bool>& refined) {
+                         const std::vector<bool>& refined, bool record_parents) {
   const std::uint32_t old_vertices = mesh.n_vertices();
 
   // Decide the flips before splitting: split reuses a face's index for only one of its thirds,
   // so afterwards the faces on both sides of an old edge no longer name the old faces.
+  // Only the edges of the refined faces are candidates (each seen from its lower face),
+  // so a local step costs O(r), not O(E).
   std::vector<Edge> to_flip;
-  for (Edge e : mesh.edges()) {
-    const Face f0 = mesh.face(TriangleMesh::halfedge(e, 0));
-    const Face f1 = mesh.face(TriangleMesh::halfedge(e, 1));
-    if (f0.is_valid() && f1.is_valid() && refined[f0.idx] && refined[f1.idx]) to_flip.push_back(e);
+  for (Face f : faces) {
+    Halfedge h = mesh.halfedge(f);
+    for (int i = 0; i < 3; ++i, h = mesh.next(h)) {
+      const Face g = mesh.face(TriangleMesh::opposite(h));
+      if (g.is_valid() && refined[g.idx] && f < g) to_flip.push_back(TriangleMesh::edge(h));
+    }
   }
+  std::sort(to_flip.begin(), to_flip.end());
 
   Sqrt3Result result;
   result.new_vertices.reserve(faces.size());
@@ -43,6 +49,7 @@ Sqrt3Result refine_faces(TriangleMesh& mesh, const std::vector<Face>& faces,
     }
   }
 
+  if (!record_parents) return result;
   // Parents: a face's new vertices name the old faces it overlaps (see the header).
   result.parent_faces.resize(mesh.n_faces(), {Face(), Face()});
   for (Face f : mesh.faces()) {
@@ -64,10 +71,10 @@ Sqrt3Result sqrt3_subdivide(TriangleMesh& mesh) {
   faces.reserve(mesh.n_faces());
   for (Face f : mesh.faces()) faces.push_back(f);
   const std::vector<bool> refined(mesh.n_faces(), true);
-  return refine_faces(mesh, faces, refined);
+  return refine_faces(mesh, faces, refined, true);
 }
 
-Sqrt3Result sqrt3_refine(TriangleMesh& mesh, const std::vector<Face>& faces) {
+Sqrt3Result sqrt3_refine(TriangleMesh& mesh, const std::vector<Face>& faces, bool record_parents) {
   std::vector<bool> refined(mesh.n_faces(), false);
   for (Face f : faces) {
     if (!f.is_valid() || f.idx >= mesh.n_faces()) {
@@ -77,7 +84,7 @@ Sqrt3Result sqrt3_refine(TriangleMesh& mesh, const std::vector<Face>& faces) {
     if (refined[f.idx]) throw InvalidArgument("sqrt3_refine: face " + std::to_string(f.idx) + " is listed twice");
     refined[f.idx] = true;
   }
-  return refine_faces(mesh, faces, refined);
+  return refine_faces(mesh, faces, refined, record_parents);
 }
 
 }  // namespace hpdsmt

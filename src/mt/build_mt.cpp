@@ -15,6 +15,7 @@
 #include "hpdsmt/metrics/triangle_quality.h"
 #include "hpdsmt/mesh/validation.h"
 #include "hpdsmt/mt/restricted_delaunay.h"
+#include "hpdsmt/util/memory.h"
 
 namespace hpdsmt {
 
@@ -68,34 +69,77 @@ class Combination {
   std::vector<std::vector<std::uint32_t>> incident_;
 };
 
-// The discrete LRVD on the dense mesh: each dense vertex carries the index of its proxy.
+// The discrete LRVD on the dense mesh M_d (§6.4.1): each dense vertex carries the index of
+// its proxy. The clustering owns M_d, since cluster refinement subdivides it locally.
 class Clustering {
  public:
-  Clustering(const TriangleMesh& dense, std::uint32_t n_proxies)
-      : dense_(dense), label_(dense.n_vertices(), none), members_(n_proxies) {
+  Clustering(TriangleMesh dense, std::uint32_t n_proxies)
+      : dense_(std::move(dense)), label_(dense_.n_vertices(), none), members_(n_proxies) {
     std::vector<Seed> seeds;
     for (std::uint32_t p = 0; p < n_proxies; ++p) seeds.push_back({0.0, p, p});
     grow(seeds);
   }
 
+  [[nodiscard]] const TriangleMesh& mesh() const { return dense_; }
   [[nodiscard]] std::uint32_t label(std::uint32_t v) const { return label_[v]; }
-  [[nodiscard]] const std::vector<std::uint32_t>& members(std::uint32_t p) const { return members_[p]; }
+
+  /// V_p. Member lists are cleaned lazily: a vertex that moved away stays listed until read.
+  const std::vector<std::uint32_t>& members(std::uint32_t p) {
+    auto& list = members_[p];
+    list.erase(std::remove_if(list.begin(), list.end(), [&](std::uint32_t v) { return label_[v] != p; }),
+               list.end());
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+    return list;
+  }
 
   /// Removes proxy p: its vertices go to the neighbouring clusters by region growing.
-  /// Returns the vertices that changed.
+  /// Returns the vertices that changed (the old V_p).
   std::vector<std::uint32_t> remove(std::uint32_t p) {
-    std::vector<std::uint32_t> moved = std::move(members_[p]);
+    std::vector<std::uint32_t> moved = members(p);
     members_[p].clear();
     for (std::uint32_t v : moved) label_[v] = none;
     std::vector<Seed> seeds;
     for (std::uint32_t v : moved) {
-      for (Vertex u : dense_.one_ring(Vertex(v))) {
-        const std::uint32_t l = label_[u.idx];
+      dense_.for_each_outgoing(Vertex(v), [&](Halfedge h) {
+        const std::uint32_t l = label_[dense_.to_vertex(h).idx];
         if (l != none) seeds.push_back({distance(dense_.position(Vertex(l)), dense_.position(Vertex(v))), v, l});
-      }
+      });
     }
     grow(seeds);
     return moved;
+  }
+
+  /// Undoes remove(p): the vertices it returned go back to p (the other lists clean lazily).
+  void restore(std::uint32_t p, const std::vector<std::uint32_t>& moved) {
+    for (std::uint32_t v : moved) label_[v] = p;
+    members_[p] = moved;
+  }
+
+  /// Cluster refinement (§6.4.1, step 2): one adaptive sqrt3 step without smoothing on M_p,
+  /// the faces with a vertex whose proxy is p; the new vertices (centroids of those faces)
+  /// get proxy p, as the paper resets V_p to p before refining. That keeps D exactly as it
+  /// was (every face of M_p has a p vertex, and a centroid labelled p turns a face with
+  /// proxies {p, a, b} into thirds that still hold the triangle {p, a, b} once and no other),
+  /// so C and D stay in step; only the D_{w-1} read after removing p gets the finer mesh.
+  /// Returns the number of faces refined.
+  std::size_t refine(std::uint32_t p) {
+    if (face_mark_.size() < dense_.n_faces()) face_mark_.resize(dense_.n_faces(), 0);
+    ++stamp_;
+    std::vector<Face> patch;
+    for (std::uint32_t v : members(p)) {
+      dense_.for_each_outgoing(Vertex(v), [&](Halfedge h) {
+        const Face f = dense_.face(h);
+        if (!f.is_valid() || face_mark_[f.idx] == stamp_) return;
+        face_mark_[f.idx] = stamp_;
+        patch.push_back(f);
+      });
+    }
+    std::sort(patch.begin(), patch.end());
+    const Sqrt3Result step = sqrt3_refine(dense_, patch, /*record_parents=*/false);
+    label_.resize(dense_.n_vertices(), p);
+    for (Vertex v : step.new_vertices) members_[p].push_back(v.idx);
+    return patch.size();
   }
 
  private:
@@ -108,36 +152,47 @@ class Clustering {
   // §6.4.1: pop the nearest (vertex, proxy) pair; an unassigned vertex joins that proxy
   // and pushes its unassigned neighbours, measured to the same proxy. Ties by index.
   void grow(std::vector<Seed>& seeds) {
-    std::priority_queue<Seed, std::vector<Seed>, std::greater<>> heap(std::greater<>(), std::move(seeds));
-    while (!heap.empty()) {
-      const Seed s = heap.top();
-      heap.pop();
+    heap_.clear();
+    const auto later = std::greater<>();
+    for (const Seed& s : seeds) heap_.push_back(s);
+    std::make_heap(heap_.begin(), heap_.end(), later);
+    while (!heap_.empty()) {
+      std::pop_heap(heap_.begin(), heap_.end(), later);
+      const Seed s = heap_.back();
+      heap_.pop_back();
       if (label_[s.vertex] != none) continue;
       label_[s.vertex] = s.proxy;
       members_[s.proxy].push_back(s.vertex);
       const Vec3& proxy = dense_.position(Vertex(s.proxy));
-      for (Vertex u : dense_.one_ring(Vertex(s.vertex))) {
-        if (label_[u.idx] == none) heap.push({distance(proxy, dense_.position(u)), u.idx, s.proxy});
-      }
+      dense_.for_each_outgoing(Vertex(s.vertex), [&](Halfedge h) {
+        const Vertex u = dense_.to_vertex(h);
+        if (label_[u.idx] != none) return;
+        heap_.push_back({distance(proxy, dense_.position(u)), u.idx, s.proxy});
+        std::push_heap(heap_.begin(), heap_.end(), later);
+      });
     }
   }
 
-  const TriangleMesh& dense_;
+  TriangleMesh dense_;
   std::vector<std::uint32_t> label_;
   std::vector<std::vector<std::uint32_t>> members_;
+  std::vector<std::uint32_t> face_mark_;
+  std::uint32_t stamp_ = 0;
+  std::vector<Seed> heap_;  // reused by grow()
 };
 
 // Delaunay triangles read from the dense faces around the given vertices (Fig. 7): a face
 // whose three vertices have three different proxies is the triangle of those proxies.
-std::vector<Tri> delaunay_triangles_near(const TriangleMesh& dense, const Clustering& c,
-                                         const std::vector<std::uint32_t>& vertices) {
+std::vector<Tri> delaunay_triangles_near(const Clustering& c, const std::vector<std::uint32_t>& vertices) {
+  const TriangleMesh& dense = c.mesh();
   std::vector<Tri> out;
   for (std::uint32_t v : vertices) {
-    for (Face f : dense.incident_faces(Vertex(v))) {
-      const auto fv = dense.vertices(f);
-      const Tri t{c.label(fv[0].idx), c.label(fv[1].idx), c.label(fv[2].idx)};
+    dense.for_each_outgoing(Vertex(v), [&](Halfedge h) {
+      if (dense.is_boundary(h)) return;
+      // The face of h is (v, to(h), to(next(h))).
+      const Tri t{c.label(v), c.label(dense.to_vertex(h).idx), c.label(dense.to_vertex(dense.next(h)).idx)};
       if (t[0] != t[1] && t[1] != t[2] && t[0] != t[2]) out.push_back(canonical(t));
-    }
+    });
   }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
@@ -190,6 +245,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
 
   // T_0 = RDT(P_h) (§6.2).
   auto t0 = Clock::now();
+  (void)reset_peak_rss();
   report_progress(options.progress, "initial mesh", 0.0);
   std::vector<Vec3> points;
   points.reserve(n);
@@ -204,6 +260,8 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     throw TopologyError(msg.str());
   }
   stats.seconds_initial = seconds_since(t0);
+  stats.peak_bytes_initial = peak_rss_bytes();
+  (void)reset_peak_rss();
 
   // M_d: two sqrt3 steps of T_0; the first n vertices are the samples (§6.4.2).
   t0 = Clock::now();
@@ -212,8 +270,10 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   for (int step = 0; step < options.dense_subdivisions; ++step) (void)sqrt3_subdivide(dense);
   stats.dense_vertices = dense.n_vertices();
   stats.dense_triangles = dense.n_faces();
-  Clustering clusters(dense, n);
+  Clustering clusters(std::move(dense), n);
   stats.seconds_dense = seconds_since(t0);
+  stats.peak_bytes_dense = peak_rss_bytes();
+  (void)reset_peak_rss();
 
   // Root node and T_0. The LRDC read from the clustering, D_h, is the paper's T_0 ("a new
   // copy of D_h", §6.4.2), isomorphic to the RDT when the dense mesh resolves the Voronoi
@@ -221,13 +281,13 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   // start. It is used when it is a closed manifold with the input's topology; the RDT
   // otherwise.
   t0 = Clock::now();
-  mt.nodes.push_back({none, 0, 0.0, 0.0, 0.0});
+  mt.nodes.push_back({none, 0, 0.0, 0.0, sampling.samples[n - 1].beta});
   Combination current(n);
   std::vector<Tri> initial;
   {
-    std::vector<std::uint32_t> all(dense.n_vertices());
+    std::vector<std::uint32_t> all(clusters.mesh().n_vertices());
     for (std::uint32_t v = 0; v < all.size(); ++v) all[v] = v;
-    initial = delaunay_triangles_near(dense, clusters, all);
+    initial = delaunay_triangles_near(clusters, all);
     TriangleSoup dh;
     dh.points = points;
     for (const Tri& t : initial) dh.triangles.push_back(t);
@@ -245,38 +305,33 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   const double bound = aspect_ratio_bound(sampling.ratio) * (1.0 + 1e-9);
   const double min_angle = min_angle_bound_degrees(sampling.ratio);
   const double max_angle = max_angle_bound_degrees(sampling.ratio);
-  // Algorithm 1: w = h down to 2, p_w = graded sample w - 1 (0-based).
-  for (std::uint32_t w = n - 1; w >= 1; --w) {
-    if ((n - 1 - w) % 256 == 0) report_progress(options.progress, "decimation", static_cast<double>(n - 1 - w) / n);
-    // St(p_w, D_w), read before the clusters change.
-    std::vector<std::uint32_t> region = clusters.members(w);
-    std::vector<Tri> star_d;
-    for (const Tri& t : delaunay_triangles_near(dense, clusters, region)) {
-      if (t[0] == w || t[1] == w || t[2] == w) star_d.push_back(t);
-    }
-    std::vector<Tri> star_c;
-    for (std::uint32_t id : current.incident(w)) star_c.push_back(mt.triangles[id].vertices);
-    std::sort(star_c.begin(), star_c.end());
-
-    // D_{w-1}: the clustering always moves on (§6.4.3), whether C follows or not.
-    const std::vector<std::uint32_t> moved = clusters.remove(w);
-    if (star_d != star_c || star_c.empty()) {
-      ++stats.kept_mismatch;
-      continue;
-    }
-    // T_j = Cl(D_{w-1} - D_w): the Delaunay triangles around the old cell not yet in C.
-    std::vector<Tri> added;
-    for (const Tri& t : delaunay_triangles_near(dense, clusters, moved)) {
+  const auto shape_ok = [&](const std::vector<Tri>& tris) {
+    return std::all_of(tris.begin(), tris.end(), [&](const Tri& t) {
+      const Vec3& a = points[t[0]];
+      const Vec3& b = points[t[1]];
+      const Vec3& c = points[t[2]];
+      return aspect_ratio(a, b, c) <= bound && min_angle_degrees(a, b, c) >= min_angle - 1e-9 &&
+             max_angle_degrees(a, b, c) <= max_angle + 1e-9;
+    });
+  };
+  enum class Verdict { accepted, not_disk, topology, shape };
+  // The new triangles T_j = Cl(D_{w-1} - D_w) around the old cell `moved` of p_w, and the
+  // checks a removal must pass once cond_1 holds.
+  const auto judge = [&](std::uint32_t w, const std::vector<Tri>& star_c,
+                         const std::vector<std::pair<std::uint32_t, std::uint32_t>>& hole,
+                         const std::vector<std::uint32_t>& moved, std::vector<Tri>& added) {
+    added.clear();
+    for (const Tri& t : delaunay_triangles_near(clusters, moved)) {
       if (!current.contains(t)) added.push_back(t);
     }
     // LM1: the new triangles fill exactly the hole of the star (a disk: k - 2 triangles).
-    const auto hole = boundary_edges(star_c);
-    if (added.size() + 2 != star_c.size() || boundary_edges(added) != hole) {
-      ++stats.kept_not_disk;
-      continue;
+    if (added.size() + 2 != star_c.size() || boundary_edges(added) != hole) return Verdict::not_disk;
+    // A new triangle whose reverse is alive would glue two triangles into a pillow (the
+    // last step of a tetrahedron): not a surface of the input's topology.
+    for (const Tri& t : added) {
+      if (current.contains(canonical({t[0], t[2], t[1]}))) return Verdict::topology;
     }
     // cond_2: every neighbour keeps the topological disk property.
-    bool disk = true;
     for (const auto& e : hole) {
       const std::uint32_t pl = e.first;
       std::vector<Tri> kept;
@@ -284,36 +339,67 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
         const Tri& t = mt.triangles[id].vertices;
         if (t[0] != w && t[1] != w && t[2] != w) kept.push_back(t);
       }
-      if (!topological_disk_property(pl, kept, added)) {
-        disk = false;
-        break;
-      }
+      if (!topological_disk_property(pl, kept, added)) return Verdict::topology;
     }
-    if (!disk) {
-      ++stats.kept_topology;
+    if (options.enforce_shape_bound && !shape_ok(added)) return Verdict::shape;
+    return Verdict::accepted;
+  };
+
+  // Algorithm 1: w = h down to 2, p_w = graded sample w - 1 (0-based).
+  std::vector<Tri> added;
+  for (std::uint32_t w = n - 1; w >= 1; --w) {
+    if ((n - 1 - w) % 256 == 0) report_progress(options.progress, "decimation", static_cast<double>(n - 1 - w) / n);
+    // St(p_w, D_w), read before the clusters change.
+    std::vector<Tri> star_d;
+    for (const Tri& t : delaunay_triangles_near(clusters, clusters.members(w))) {
+      if (t[0] == w || t[1] == w || t[2] == w) star_d.push_back(t);
+    }
+    std::vector<Tri> star_c;
+    for (std::uint32_t id : current.incident(w)) star_c.push_back(mt.triangles[id].vertices);
+    std::sort(star_c.begin(), star_c.end());
+
+    if (star_d != star_c || star_c.empty()) {
+      ++stats.kept_mismatch;
+      // The paper's D moves on without p_w (§6.4.3); by default p_w stays in D as in C.
+      if (!options.conflicts_stay_in_clustering) (void)clusters.remove(w);
       continue;
     }
-    if (options.enforce_shape_bound) {
-      const bool good = std::all_of(added.begin(), added.end(), [&](const Tri& t) {
-        const Vec3& a = points[t[0]];
-        const Vec3& b = points[t[1]];
-        const Vec3& c = points[t[2]];
-        return aspect_ratio(a, b, c) <= bound && min_angle_degrees(a, b, c) >= min_angle - 1e-9 &&
-               max_angle_degrees(a, b, c) <= max_angle + 1e-9;
-      });
-      if (!good) {
-        ++stats.kept_shape;
-        continue;
-      }
+    const auto hole = boundary_edges(star_c);
+    // D_{w-1}, then cluster refinement (§6.4.1) while the new triangles fail a check: reset
+    // V_w to p_w, refine M_w by sqrt3, regrow, up to n_r times.
+    std::vector<std::uint32_t> moved = clusters.remove(w);
+    Verdict verdict = judge(w, star_c, hole, moved, added);
+    for (int round = 0; verdict != Verdict::accepted && round < options.refinement_levels &&
+                        moved.size() <= options.refinement_max_cluster;
+         ++round) {
+      clusters.restore(w, moved);
+      stats.refined_faces += clusters.refine(w);
+      ++stats.refinements;
+      if (round == 0) ++stats.refined_removals;
+      moved = clusters.remove(w);
+      verdict = judge(w, star_c, hole, moved, added);
+      if (verdict == Verdict::accepted) ++stats.rescued_by_refinement;
+    }
+    if (verdict != Verdict::accepted) {
+      if (verdict == Verdict::not_disk) ++stats.kept_not_disk;
+      if (verdict == Verdict::topology) ++stats.kept_topology;
+      if (verdict == Verdict::shape) ++stats.kept_shape;
+      if (options.conflicts_stay_in_clustering) clusters.restore(w, moved);
+      continue;
     }
     const auto node = static_cast<std::uint32_t>(mt.nodes.size());
     const Sample& s = sampling.samples[w];
-    mt.nodes.push_back({w, s.level, s.alpha, s.beta, s.beta});
+    // Proposition 6: a front with this node applied lacks p_w, so its largest complete
+    // graded prefix is at most P_{w} = {p_0..p_{w-1}} and its Hausdorff bound is that
+    // prefix's covering radius, the beta recorded with p_{w-1}.
+    mt.nodes.push_back({w, s.level, s.alpha, s.beta, sampling.samples[w - 1].beta});
     const std::vector<std::uint32_t> star_ids = current.incident(w);
     for (std::uint32_t id : star_ids) current.remove(mt, id, node);
     for (const Tri& t : added) current.add(mt, t, node);
     ++stats.removed;
   }
+  stats.dense_vertices_final = clusters.mesh().n_vertices();
+  stats.dense_triangles_final = clusters.mesh().n_faces();
   // Drain.
   const auto drain = static_cast<std::uint32_t>(mt.nodes.size());
   mt.nodes.push_back({none, 0, 0.0, 0.0, 0.0});
@@ -340,6 +426,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     mt.arc_triangles.push_back(order[i]);
   }
   stats.seconds_decimation = seconds_since(t0);
+  stats.peak_bytes_decimation = peak_rss_bytes();
   report_progress(options.progress, "decimation", 1.0);
   return result;
 }

@@ -1,14 +1,20 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Algorithm 1 end to end on procedural shapes and a real mesh: DAG invariants, the root
-// and drain are closed manifolds of the input's genus, every MT triangle within the shape
-// bounds of the ratio, and the .hmt file round trip.
+// Algorithm 1 end to end on procedural shapes and the real meshes of the data folder: DAG
+// invariants, the root, the drain and fronts in between are closed manifolds of the input's
+// genus, every MT triangle within the shape bounds of the ratio (Proposition 4), the
+// Hausdorff bound of Proposition 6 on those fronts, a small drain, determinism, and the
+// .hmt file round trip.
 #include "hpdsmt/mt/build_mt.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "hpdsmt/io/load_surface.h"
 #include "hpdsmt/mesh/procedural.h"
 #include "hpdsmt/mesh/validation.h"
+#include "hpdsmt/metrics/hausdorff.h"
 #include "hpdsmt/metrics/quality_bounds.h"
 #include "hpdsmt/metrics/triangle_quality.h"
 #include "hpdsmt/mt/hmt_file.h"
@@ -18,19 +24,45 @@ using namespace hpdsmt;
 
 namespace {
 
-void check_build(const TriangleMesh& mesh, const SamplingResult& sampling, long long genus, const char* name) {
-  const BuildResult b = build_mt(mesh, sampling);
+struct Expect {
+  long long genus = 0;
+  std::size_t max_drain = 0;  ///< the drain must have at most this many triangles
+};
+
+// The Hausdorff bound of the prefix front after applying nodes [0, k): Proposition 6 with z
+// the largest complete graded prefix, recorded per node (see multi_triangulation.h).
+double front_bound(const MultiTriangulation& mt, std::uint32_t applied) {
+  double bound = 0.0;
+  for (std::uint32_t j = 0; j < applied; ++j) bound = std::max(bound, mt.nodes[j].hausdorff_bound);
+  return bound;
+}
+
+BuildResult check_build(const TriangleMesh& mesh, const SamplingResult& sampling, const Expect& expect,
+                        const char* name) {
+  BuildResult b = build_mt(mesh, sampling);
   const MultiTriangulation& mt = b.mt;
   EXPECT_EQ(check_mt(mt), "") << name;
   EXPECT_GT(b.stats.removed, 0u) << name;
   const auto n_nodes = static_cast<std::uint32_t>(mt.nodes.size());
-  // The root mesh, the drain mesh and the fronts in between are closed manifolds of the genus.
-  for (const std::uint32_t applied : {1U, n_nodes / 4, n_nodes / 2, n_nodes - 1}) {
+  const TriangleSoup input = mesh.to_soup();
+  HausdorffOptions hopt;
+  hopt.min_samples = 20000;
+  // The root mesh, the drain mesh and fronts in between: closed manifolds of the genus,
+  // within the Hausdorff bound of Proposition 6 where it is finite (it is +inf while only
+  // level-1 samples are complete: level 1 has no covering radius of a coarser level).
+  for (const std::uint32_t applied : {1U, n_nodes / 4, n_nodes / 2, 3 * n_nodes / 4, n_nodes - 1}) {
     TriangleSoup front = mt_front_mesh(mt, applied);
     remove_isolated_vertices(front);
     const TopologyReport t = analyze_topology(front);
     EXPECT_TRUE(t.is_closed_connected_oriented_manifold()) << name << " after " << applied << " nodes";
-    EXPECT_EQ(t.genus, genus) << name << " after " << applied << " nodes";
+    EXPECT_EQ(t.genus, expect.genus) << name << " after " << applied << " nodes";
+    const double bound = front_bound(mt, applied);
+    if (std::isfinite(bound)) {
+      const OneSidedDistance d = one_sided_hausdorff_distance(input, front, hopt);
+      EXPECT_LE(d.max, bound) << name << " after " << applied << " nodes: H(S, front) above beta_z";
+      std::printf("%s after %u nodes: %zu triangles, H(S, front) = %.4g <= beta_z = %.4g\n", name, applied,
+                  front.triangles.size(), d.max, bound);
+    }
   }
   // Every triangle of the MT keeps the shape bounds of the ratio (Proposition 4).
   TriangleSoup all;
@@ -40,12 +72,21 @@ void check_build(const TriangleMesh& mesh, const SamplingResult& sampling, long 
   EXPECT_EQ(v.above_aspect_ratio_bound, 0u) << name;
   EXPECT_EQ(v.below_min_angle_bound, 0u) << name;
   EXPECT_EQ(v.above_max_angle_bound, 0u) << name;
+  std::size_t below30 = 0;
+  for (const MtTriangle& t : mt.triangles) {
+    if (min_angle_degrees(all.points[t.vertices[0]], all.points[t.vertices[1]], all.points[t.vertices[2]]) < 30.0)
+      ++below30;
+  }
   const TriangleSoup drain = mt_front_mesh(mt, n_nodes - 1);
+  EXPECT_EQ(drain.triangles.size(), b.stats.drain_triangles) << name;
+  EXPECT_LE(drain.triangles.size(), expect.max_drain) << name << ": the drain is not small";
   std::printf("%s: %zu samples, %zu removed, kept %zu mismatch / %zu not disk / %zu topology / %zu shape, "
-              "%zu MT triangles, root %zu, drain %zu, min angle over the MT %.2f deg\n",
+              "%zu refinement steps (%zu removals rescued), %zu MT triangles (%.2f%% with min angle < 30 deg), "
+              "root %zu, drain %zu, min angle over the MT %.2f deg\n",
               name, b.stats.samples, b.stats.removed, b.stats.kept_mismatch, b.stats.kept_not_disk,
-              b.stats.kept_topology, b.stats.kept_shape, mt.triangles.size(), b.stats.root_triangles,
-              drain.triangles.size(), triangle_quality(all).min_angle.min);
+              b.stats.kept_topology, b.stats.kept_shape, b.stats.refinements, b.stats.rescued_by_refinement,
+              mt.triangles.size(), 100.0 * static_cast<double>(below30) / static_cast<double>(mt.triangles.size()),
+              b.stats.root_triangles, drain.triangles.size(), triangle_quality(all).min_angle.min);
   // Round trip through the file format.
   const auto file = hpdsmt::test::scratch_dir(std::string("mt_") + name) / "model.hmt";
   write_hmt(mt, file);
@@ -53,6 +94,7 @@ void check_build(const TriangleMesh& mesh, const SamplingResult& sampling, long 
   EXPECT_EQ(back.triangles.size(), mt.triangles.size());
   EXPECT_EQ(back.nodes.size(), mt.nodes.size());
   EXPECT_EQ(check_mt(back), "");
+  return b;
 }
 
 }  // namespace
@@ -61,18 +103,101 @@ TEST(BuildMt, Sphere) {
   const TriangleMesh mesh = TriangleMesh::from_soup(icosphere(4));
   SamplingOptions opt;
   opt.finest_radius = 0.12;
-  check_build(mesh, sample_hierarchy(mesh, opt), 0, "sphere");
+  (void)check_build(mesh, sample_hierarchy(mesh, opt), {0, 60}, "sphere");
 }
 
 TEST(BuildMt, Torus) {
   const TriangleMesh mesh = TriangleMesh::from_soup(torus(2.0, 0.7, 64, 32));
   SamplingOptions opt;
   opt.finest_radius = 0.15;
-  check_build(mesh, sample_hierarchy(mesh, opt), 1, "torus");
+  (void)check_build(mesh, sample_hierarchy(mesh, opt), {1, 200}, "torus");
 }
 
-TEST(BuildMt, Kitten) {
-  HPDSMT_REQUIRE_DATA(path, "kitten.off");
-  const LoadedSurface s = load_closed_surface(path);
-  check_build(s.mesh, sample_hierarchy(s.mesh, {}), 1, "kitten");
+TEST(BuildMt, GenusTwo) {
+  const TriangleMesh mesh = TriangleMesh::from_soup(double_torus(4, 30));
+  SamplingOptions opt;
+  (void)check_build(mesh, sample_hierarchy(mesh, opt), {2, 400}, "double torus");
 }
+
+TEST(BuildMt, Deterministic) {
+  const TriangleMesh mesh = TriangleMesh::from_soup(torus(2.0, 0.7, 48, 24));
+  SamplingOptions opt;
+  opt.finest_radius = 0.2;
+  opt.seed = 7;
+  const BuildResult a = build_mt(mesh, sample_hierarchy(mesh, opt));
+  const BuildResult b = build_mt(mesh, sample_hierarchy(mesh, opt));
+  ASSERT_EQ(a.mt.triangles.size(), b.mt.triangles.size());
+  for (std::size_t i = 0; i < a.mt.triangles.size(); ++i) {
+    ASSERT_EQ(a.mt.triangles[i].vertices, b.mt.triangles[i].vertices) << i;
+    ASSERT_EQ(a.mt.triangles[i].creator, b.mt.triangles[i].creator) << i;
+    ASSERT_EQ(a.mt.triangles[i].destroyer, b.mt.triangles[i].destroyer) << i;
+  }
+  ASSERT_EQ(a.mt.nodes.size(), b.mt.nodes.size());
+  for (std::size_t j = 0; j < a.mt.nodes.size(); ++j) EXPECT_EQ(a.mt.nodes[j].sample, b.mt.nodes[j].sample);
+  // Another seed gives another MT (the seed reaches every random step).
+  opt.seed = 8;
+  const BuildResult c = build_mt(mesh, sample_hierarchy(mesh, opt));
+  EXPECT_FALSE(c.mt.samples.size() == a.mt.samples.size() &&
+               c.mt.samples.front().position == a.mt.samples.front().position);
+}
+
+// Cluster refinement (§6.4.1) is what turns the shape failures of the dense mesh's coarse
+// Voronoi cells into removals: without it far more vertices stay.
+TEST(BuildMt, ClusterRefinementRescuesRemovals) {
+  const TriangleMesh mesh = TriangleMesh::from_soup(torus(2.0, 0.7, 64, 32));
+  SamplingOptions opt;
+  opt.finest_radius = 0.15;
+  const SamplingResult sampling = sample_hierarchy(mesh, opt);
+  BuildOptions none;
+  none.refinement_levels = 0;
+  const BuildResult plain = build_mt(mesh, sampling, none);
+  const BuildResult refined = build_mt(mesh, sampling);
+  EXPECT_EQ(plain.stats.refinements, 0u);
+  EXPECT_GT(refined.stats.rescued_by_refinement, 0u);
+  EXPECT_GT(refined.stats.removed, plain.stats.removed);
+  EXPECT_LT(refined.stats.drain_triangles, plain.stats.drain_triangles);
+  EXPECT_EQ(check_mt(plain.mt), "");
+  EXPECT_EQ(check_mt(refined.mt), "");
+}
+
+// The paper's literal reading (conflicts leave the clustering) also keeps every guarantee.
+TEST(BuildMt, ConflictsLeaveClustering) {
+  const TriangleMesh mesh = TriangleMesh::from_soup(double_torus(4, 30));
+  const SamplingResult sampling = sample_hierarchy(mesh, {});
+  BuildOptions literal;
+  literal.conflicts_stay_in_clustering = false;
+  const BuildResult b = build_mt(mesh, sampling, literal);
+  EXPECT_EQ(check_mt(b.mt), "");
+  const TriangleSoup drain = mt_front_mesh(b.mt, static_cast<std::uint32_t>(b.mt.nodes.size() - 1));
+  EXPECT_EQ(analyze_topology(drain).genus, 2);
+  TriangleSoup all;
+  for (const MtSample& s : b.mt.samples) all.points.push_back(s.position);
+  for (const MtTriangle& t : b.mt.triangles) all.triangles.push_back(t.vertices);
+  EXPECT_EQ(count_bound_violations(all, sampling.ratio).violating_triangles, 0u);
+}
+
+// Every closed mesh of the data folder (the list), at the default radius.
+class BuildMtData : public ::testing::TestWithParam<std::pair<const char*, Expect>> {};
+
+TEST_P(BuildMtData, DefaultRadius) {
+  const auto& [file, expect] = GetParam();
+  HPDSMT_REQUIRE_DATA(path, file);
+  const LoadedSurface s = load_closed_surface(path);
+  (void)check_build(s.mesh, sample_hierarchy(s.mesh, {}), expect, file);
+}
+
+INSTANTIATE_TEST_SUITE_P(Meshes, BuildMtData,
+                         ::testing::Values(std::pair{"kitten.off", Expect{1, 400}},
+                                           std::pair{"fertility.off", Expect{4, 600}},
+                                           std::pair{"elephant.off", Expect{3, 600}},
+                                           std::pair{"spot.obj", Expect{0, 400}},
+                                           std::pair{"bunny00.off", Expect{0, 400}},
+                                           std::pair{"armadillo.off", Expect{0, 1000}},
+                                           std::pair{"igea.ply", Expect{0, 1000}}),
+                         [](const auto& param_info) {
+                           std::string n = param_info.param.first;
+                           for (char& ch : n) {
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           }
+                           return n;
+                         });

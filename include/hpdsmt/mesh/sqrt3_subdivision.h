@@ -52,7 +52,9 @@ Sqrt3Result sqrt3_subdivide(TriangleMesh& mesh);
 /// between a refined and an unrefined face are left alone, so the result stays conforming:
 /// split is 1-to-3, so no T-junction appears, and unrefined faces keep their index and
 /// vertices. With r faces: V -> V + r, E -> E + 3r, F -> F + 2r.
+/// The step costs O(r) but for one O(F) bit vector; `record_parents` = false skips
+/// `parent_faces` (O(F)), for callers that refine many small patches.
 /// Throws InvalidArgument when a face is out of range or listed twice.
-Sqrt3Result sqrt3_refine(TriangleMesh& mesh, const std::vector<Face>& faces);
+Sqrt3Result sqrt3_refine(TriangleMesh& mesh, const std::vector<Face>& faces, bool record_parents = true);
 
 }  // namespace hpdsmt

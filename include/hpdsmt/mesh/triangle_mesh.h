@@ -137,6 +137,18 @@ class TriangleMesh {
   [[nodiscard]] std::vector<Vertex> one_ring(Vertex v) const;
   /// Faces incident to v, in rotation order.
   [[nodiscard]] std::vector<Face> incident_faces(Vertex v) const;
+  /// Calls f(h) for every outgoing halfedge of v in rotation order, without allocating
+  /// (for hot loops; outgoing_halfedges is the allocating form).
+  template <class F>
+  void for_each_outgoing(Vertex v, F&& f) const {
+    const Halfedge start = halfedge(v);
+    if (!start.is_valid()) return;
+    Halfedge h = start;
+    do {
+      f(h);
+      h = rotate(h);
+    } while (h != start);
+  }
   /// Number of edges incident to v.
   [[nodiscard]] std::uint32_t valence(Vertex v) const;
   /// The halfedge from a to b, or invalid.

@@ -25,6 +25,22 @@ struct BuildOptions {
   bool enforce_shape_bound = true;
   /// sqrt3 steps from T_0 to the dense mesh M_d (the paper uses two).
   int dense_subdivisions = 2;
+  /// n_r of §6.4.1: how many times a cluster is refined (one adaptive sqrt3 step each) when
+  /// the new triangles of a removal fail a check; 0 disables cluster refinement.
+  int refinement_levels = 4;
+  /// Clusters with more dense vertices than this are not refined: they already resolve
+  /// their cell, and what fails there is topology (cond_2 on a coarse mesh of a surface of
+  /// genus > 0), which refinement does not change. Measured on fertility: every refined
+  /// cluster of up to ~500 vertices was rescued, none of those above 9,000.
+  std::size_t refinement_max_cluster = 2048;
+  /// What happens to a vertex that cannot be removed (a conflict, Fig. 6). True (default):
+  /// it stays in the clustering as it stays in C, so D and C remain in step around it and
+  /// its neighbours can still go; their new triangles meet a vertex closer than alpha and
+  /// are checked against the shape bound like all others. False, the paper's literal
+  /// Algorithm 1: the clustering moves on to D_{w-1} without it, so its coarser neighbours
+  /// fail cond_1 and stay too (a cascade). Measured drains: kitten 60 vs 152 triangles,
+  /// fertility 170 vs 286. See docs/build-mt.md.
+  bool conflicts_stay_in_clustering = true;
   ProgressCallback progress;
 };
 
@@ -37,12 +53,22 @@ struct BuildStats {
   std::size_t kept_topology = 0;     ///< cond_2 failed: a neighbour would lose the disk property
   std::size_t kept_not_disk = 0;     ///< the new triangles do not fill the hole (LM1)
   std::size_t kept_shape = 0;        ///< a new triangle would break the shape bound
+  std::size_t refinements = 0;       ///< cluster refinement steps (§6.4.1)
+  std::size_t refined_removals = 0;  ///< removals that needed at least one refinement step
+  std::size_t rescued_by_refinement = 0;  ///< of those, the ones accepted in the end
+  std::size_t refined_faces = 0;     ///< dense faces split by cluster refinement
+  std::size_t dense_vertices_final = 0;   ///< M_d after all refinements
+  std::size_t dense_triangles_final = 0;
   bool initial_from_clustering = false;  ///< T_0 = D_h of the clustering (else the RDT)
   std::size_t root_triangles = 0;
   std::size_t drain_triangles = 0;
   double seconds_initial = 0.0;
   double seconds_dense = 0.0;
   double seconds_decimation = 0.0;
+  /// Peak resident memory of each phase in bytes (0 where the system does not tell).
+  std::size_t peak_bytes_initial = 0;
+  std::size_t peak_bytes_dense = 0;
+  std::size_t peak_bytes_decimation = 0;
 };
 
 struct BuildResult {
