@@ -141,7 +141,7 @@ int run_build(BuildArgs& args) {
 
 Runner add_build_command(CLI::App& app) {
   auto args = std::make_shared<BuildArgs>();
-  CLI::App* sub = app.add_subcommand("build", "Build the HPDS-MT of a closed mesh into an .hmt file (experimental)");
+  CLI::App* sub = app.add_subcommand("build", "Build the HPDS-MT of a closed mesh into an .hmt file");
   sub->add_option("mesh", args->input, "Input closed mesh")->required()->check(CLI::ExistingFile);
   sub->add_option("-o,--output", args->output, "Output .hmt file")->required();
   sub->add_option("--ratio", args->sampling.ratio, "Radius ratio c between levels")

@@ -4,9 +4,9 @@
 // Algorithm 1, which removes the graded samples from the finest to the coarsest and records
 // every accepted removal as a local modification of the multi-triangulation.
 //
-// EXPERIMENTAL: the first cut of issue 4. Cluster refinement (§6.4.1) is not done: a removal
-// whose new triangles would break the shape bound of the ratio is refused instead (the vertex
-// stays, as a conflicting vertex of Fig. 6 does), so every triangle of the MT keeps the bound.
+// A removal whose new triangles fail a check is retried after cluster refinement (§6.4.1);
+// one that still fails is refused (the vertex stays, a conflicting vertex of Fig. 6), so every
+// triangle of the MT keeps the shape bound of Proposition 4. See docs/build-mt.md.
 #pragma once
 
 #include <cstddef>
