@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <map>
 #include <queue>
 #include <sstream>
@@ -103,7 +104,7 @@ class Clustering {
     for (std::uint32_t v : moved) {
       dense_.for_each_outgoing(Vertex(v), [&](Halfedge h) {
         const std::uint32_t l = label_[dense_.to_vertex(h).idx];
-        if (l != none) seeds.push_back({distance(dense_.position(Vertex(l)), dense_.position(Vertex(v))), v, l});
+        if (l != none) seeds.push_back({squared_distance(dense_.position(Vertex(l)), dense_.position(Vertex(v))), v, l});
       });
     }
     grow(seeds);
@@ -144,41 +145,52 @@ class Clustering {
 
  private:
   struct Seed {
-    double d;
+    double d;  // squared Euclidean distance to the proxy (same order as the distance)
     std::uint32_t vertex, proxy;
     bool operator>(const Seed& o) const { return std::tie(d, vertex, proxy) > std::tie(o.d, o.vertex, o.proxy); }
   };
 
   // §6.4.1: pop the nearest (vertex, proxy) pair; an unassigned vertex joins that proxy
   // and pushes its unassigned neighbours, measured to the same proxy. Ties by index.
+  // A push is skipped when the vertex already has a pending seed at least as good, i.e.
+  // smaller in (distance, proxy): that seed pops first, so the outcome is the same as with
+  // every push kept, with far fewer heap operations.
   void grow(std::vector<Seed>& seeds) {
+    if (best_.size() < label_.size()) best_.resize(label_.size(), {inf, none});
     heap_.clear();
     const auto later = std::greater<>();
-    for (const Seed& s : seeds) heap_.push_back(s);
-    std::make_heap(heap_.begin(), heap_.end(), later);
+    const auto offer = [&](const Seed& s) {
+      auto& b = best_[s.vertex];
+      if (std::tie(b.first, b.second) <= std::tie(s.d, s.proxy)) return;
+      b = {s.d, s.proxy};
+      heap_.push_back(s);
+      std::push_heap(heap_.begin(), heap_.end(), later);
+    };
+    for (const Seed& s : seeds) offer(s);
     while (!heap_.empty()) {
       std::pop_heap(heap_.begin(), heap_.end(), later);
       const Seed s = heap_.back();
       heap_.pop_back();
       if (label_[s.vertex] != none) continue;
       label_[s.vertex] = s.proxy;
+      best_[s.vertex] = {inf, none};  // reset for the next growth that frees this vertex
       members_[s.proxy].push_back(s.vertex);
       const Vec3& proxy = dense_.position(Vertex(s.proxy));
       dense_.for_each_outgoing(Vertex(s.vertex), [&](Halfedge h) {
         const Vertex u = dense_.to_vertex(h);
-        if (label_[u.idx] != none) return;
-        heap_.push_back({distance(proxy, dense_.position(u)), u.idx, s.proxy});
-        std::push_heap(heap_.begin(), heap_.end(), later);
+        if (label_[u.idx] == none) offer({squared_distance(proxy, dense_.position(u)), u.idx, s.proxy});
       });
     }
   }
 
+  static constexpr double inf = std::numeric_limits<double>::infinity();
   TriangleMesh dense_;
   std::vector<std::uint32_t> label_;
   std::vector<std::vector<std::uint32_t>> members_;
   std::vector<std::uint32_t> face_mark_;
   std::uint32_t stamp_ = 0;
   std::vector<Seed> heap_;  // reused by grow()
+  std::vector<std::pair<double, std::uint32_t>> best_;  // best pending seed per unlabelled vertex
 };
 
 // Delaunay triangles read from the dense faces around the given vertices (Fig. 7): a face
