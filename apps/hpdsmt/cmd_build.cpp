@@ -57,12 +57,14 @@ int run_build(BuildArgs& args) {
                      {"enforce_shape_bound", args.build.enforce_shape_bound},
                      {"dense_steps", args.build.dense_subdivisions},
                      {"refinement_levels", args.build.refinement_levels},
+                     {"recovery_rounds", args.build.topology_recovery_rounds},
                      {"conflicts_stay_in_clustering", args.build.conflicts_stay_in_clustering}};
   meta["initial_mesh"] = s.initial_from_clustering ? "LRDC of the dense clustering (D_h)" : "restricted Delaunay";
   meta["finest_radius"] = sampling.finest_radius;
   meta["coarsest_radius"] = sampling.coarsest_radius;
   meta["levels"] = sampling.levels.size();
   meta["samples"] = s.samples;
+  meta["topology_recovery"] = {{"levels_added", s.recovery_rounds}, {"points_inserted", s.recovery_inserted}};
   meta["removed"] = s.removed;
   meta["kept"] = {{"mismatch", s.kept_mismatch},
                   {"not_disk", s.kept_not_disk},
@@ -159,6 +161,11 @@ Runner add_build_command(CLI::App& app) {
       ->check(CLI::Range(1, 6));
   sub->add_flag("!--no-shape-bound", args->build.enforce_shape_bound,
                 "Accept removals whose new triangles break the bounds of Proposition 4 (for experiments)");
+  sub->add_option("--recovery-rounds", args->build.topology_recovery_rounds,
+                  "Finer levels topology recovery may add when the finest level's restricted Delaunay "
+                  "triangulation is not homeomorphic to the input (0: refuse such an input)")
+      ->default_val(8)
+      ->check(CLI::Range(0, 32));
   sub->add_option("--refinement-levels", args->build.refinement_levels,
                   "n_r: cluster refinement steps allowed per removal (§6.4.1; 0: none)")
       ->default_val(4)

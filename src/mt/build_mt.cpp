@@ -16,6 +16,7 @@
 #include "hpdsmt/metrics/triangle_quality.h"
 #include "hpdsmt/mesh/validation.h"
 #include "hpdsmt/mt/restricted_delaunay.h"
+#include "hpdsmt/mt/topology_recovery.h"
 #include "hpdsmt/util/memory.h"
 
 namespace hpdsmt {
@@ -248,28 +249,55 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   BuildResult result;
   MultiTriangulation& mt = result.mt;
   BuildStats& stats = result.stats;
-  const auto n = static_cast<std::uint32_t>(sampling.samples.size());
-  if (n < 4) throw InvalidArgument("build_mt: at least four samples are needed");
-  stats.samples = n;
-  for (const Sample& s : sampling.samples) {
-    mt.samples.push_back({s.position, s.where.face, s.where.u, s.where.v, s.level, s.radius, s.alpha, s.beta});
-  }
+  if (sampling.samples.size() < 4) throw InvalidArgument("build_mt: at least four samples are needed");
 
-  // T_0 = RDT(P_h) (§6.2).
+  // T_0 = RDT(P_h) (§6.2), with topology recovery where it is not homeomorphic.
   auto t0 = Clock::now();
   (void)reset_peak_rss();
   report_progress(options.progress, "initial mesh", 0.0);
   std::vector<Vec3> points;
-  points.reserve(n);
+  points.reserve(sampling.samples.size());
   for (const Sample& s : sampling.samples) points.push_back(s.position);
-  const RestrictedDelaunayResult rdt = restricted_delaunay(input, points);
+  RestrictedDelaunayResult rdt = restricted_delaunay(input, points);
+  std::vector<Sample> recovered;  // P_h plus the inserted levels, when recovery ran
   if (!rdt.homeomorphic_candidate) {
-    std::ostringstream msg;
-    msg << "the restricted Delaunay triangulation of the finest level (" << n << " samples) is not homeomorphic to "
-        << "the input (" << rdt.topology.boundary_edges << " boundary edges, " << rdt.topology.non_manifold_edges
-        << " non-manifold edges, Euler characteristic " << rdt.topology.euler_characteristic
-        << "); topology recovery (§6.2) is not implemented yet: try a smaller --finest-radius";
-    throw TopologyError(msg.str());
+    const RestrictedDelaunayResult first = rdt;
+    if (options.topology_recovery_rounds > 0) {
+      report_progress(options.progress, "topology recovery", 0.0);
+      const double covering = sampling.levels.empty() ? sampling.finest_radius
+                                                      : sampling.levels.back().covering_radius;
+      TopologyRecoveryOptions ropt;
+      ropt.max_rounds = options.topology_recovery_rounds;
+      TopologyRecoveryResult rec = recover_topology(input, sampling.samples, std::move(rdt), sampling.ratio,
+                                                    sampling.finest_radius, covering, ropt);
+      stats.recovery_rounds = static_cast<std::size_t>(rec.rounds);
+      stats.recovery_inserted = rec.inserted;
+      rdt = std::move(rec.rdt);
+      recovered = std::move(rec.samples);
+    }
+    if (!rdt.homeomorphic_candidate) {
+      std::ostringstream msg;
+      msg << "the restricted Delaunay triangulation of the finest level (" << sampling.samples.size()
+          << " samples) is not homeomorphic to the input (" << first.topology.boundary_edges << " boundary edges, "
+          << first.topology.non_manifold_edges << " non-manifold edges, Euler characteristic "
+          << first.topology.euler_characteristic << " instead of " << first.surface_euler_characteristic << ")";
+      if (options.topology_recovery_rounds > 0) {
+        msg << " and topology recovery did not repair it in " << stats.recovery_rounds << " finer levels ("
+            << stats.recovery_inserted << " points inserted; now " << rdt.topology.boundary_edges
+            << " boundary edges, " << rdt.topology.non_manifold_edges << " non-manifold edges, Euler characteristic "
+            << rdt.topology.euler_characteristic << ")";
+      }
+      msg << ": try a smaller --finest-radius";
+      throw TopologyError(msg.str());
+    }
+    points.clear();
+    for (const Sample& s : recovered) points.push_back(s.position);
+  }
+  const std::vector<Sample>& samples = recovered.empty() ? sampling.samples : recovered;
+  const auto n = static_cast<std::uint32_t>(samples.size());
+  stats.samples = n;
+  for (const Sample& s : samples) {
+    mt.samples.push_back({s.position, s.where.face, s.where.u, s.where.v, s.level, s.radius, s.alpha, s.beta});
   }
   stats.seconds_initial = seconds_since(t0);
   stats.peak_bytes_initial = peak_rss_bytes();
@@ -293,7 +321,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   // start. It is used when it is a closed manifold with the input's topology; the RDT
   // otherwise.
   t0 = Clock::now();
-  mt.nodes.push_back({none, 0, 0.0, 0.0, sampling.samples[n - 1].beta});
+  mt.nodes.push_back({none, 0, 0.0, 0.0, samples[n - 1].beta});
   Combination current(n);
   std::vector<Tri> initial;
   {
@@ -400,11 +428,11 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
       continue;
     }
     const auto node = static_cast<std::uint32_t>(mt.nodes.size());
-    const Sample& s = sampling.samples[w];
+    const Sample& s = samples[w];
     // Proposition 6: a front with this node applied lacks p_w, so its largest complete
     // graded prefix is at most P_{w} = {p_0..p_{w-1}} and its Hausdorff bound is that
     // prefix's covering radius, the beta recorded with p_{w-1}.
-    mt.nodes.push_back({w, s.level, s.alpha, s.beta, sampling.samples[w - 1].beta});
+    mt.nodes.push_back({w, s.level, s.alpha, s.beta, samples[w - 1].beta});
     const std::vector<std::uint32_t> star_ids = current.incident(w);
     for (std::uint32_t id : star_ids) current.remove(mt, id, node);
     for (const Tri& t : added) current.add(mt, t, node);

@@ -17,7 +17,9 @@
 #include "hpdsmt/metrics/hausdorff.h"
 #include "hpdsmt/metrics/quality_bounds.h"
 #include "hpdsmt/metrics/triangle_quality.h"
+#include "hpdsmt/mesh/exceptions.h"
 #include "hpdsmt/mt/hmt_file.h"
+#include "hpdsmt/mt/restricted_delaunay.h"
 #include "test_paths.h"
 
 using namespace hpdsmt;
@@ -200,4 +202,44 @@ INSTANTIATE_TEST_SUITE_P(Meshes, BuildMtData,
                              if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
                            }
                            return n;
+                         });
+
+// Topology recovery (§6.2): at a finest radius well above the local feature size the RDT of
+// kitten (genus 1) and fertility (genus 4) has non-manifold edges; without recovery the build
+// refuses, with it a few points in finer levels repair it and every guarantee holds.
+class BuildMtRecovery : public ::testing::TestWithParam<std::tuple<const char*, double, long long>> {};
+
+TEST_P(BuildMtRecovery, RepairsTheInitialTriangulation) {
+  const auto& [file, radius, genus] = GetParam();
+  HPDSMT_REQUIRE_DATA(path, file);
+  const LoadedSurface s = load_closed_surface(path);
+  SamplingOptions opt;
+  opt.finest_radius = radius;
+  const SamplingResult sampling = sample_hierarchy(s.mesh, opt);
+  std::vector<Vec3> points;
+  for (const Sample& x : sampling.samples) points.push_back(x.position);
+  ASSERT_FALSE(restricted_delaunay(s.mesh, points).homeomorphic_candidate) << "the case no longer needs recovery";
+  BuildOptions refuse;
+  refuse.topology_recovery_rounds = 0;
+  EXPECT_THROW((void)build_mt(s.mesh, sampling, refuse), TopologyError);
+
+  const BuildResult b = check_build(s.mesh, sampling, {genus, 400}, file);
+  EXPECT_GT(b.stats.recovery_rounds, 0u);
+  EXPECT_GT(b.stats.recovery_inserted, 0u);
+  EXPECT_EQ(b.mt.samples.size(), sampling.samples.size() + b.stats.recovery_inserted);
+  // The inserted samples form finer levels, at least their radius from every other sample.
+  for (std::size_t i = sampling.samples.size(); i < b.mt.samples.size(); ++i) {
+    const MtSample& x = b.mt.samples[i];
+    EXPECT_GT(x.level, sampling.samples.back().level);
+    for (std::size_t j = 0; j < i; ++j) {
+      EXPECT_GE(distance(x.position, b.mt.samples[j].position), x.radius * (1 - 1e-12)) << i << " " << j;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Meshes, BuildMtRecovery,
+                         ::testing::Values(std::tuple{"kitten.off", 6.0, 1LL}, std::tuple{"fertility.off", 8.0, 4LL}),
+                         [](const auto& param_info) {
+                           std::string n = std::get<0>(param_info.param);
+                           return n.substr(0, n.find('.'));
                          });

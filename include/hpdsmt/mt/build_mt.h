@@ -41,11 +41,16 @@ struct BuildOptions {
   /// fail cond_1 and stay too (a cascade). Measured drains: kitten 60 vs 152 triangles,
   /// fertility 170 vs 286. See docs/build-mt.md.
   bool conflicts_stay_in_clustering = true;
+  /// Topology recovery (§6.2): finer levels tried when RDT(P_h) is not homeomorphic to the
+  /// input (topology_recovery.h); 0 refuses such an input instead.
+  int topology_recovery_rounds = 8;
   ProgressCallback progress;
 };
 
 struct BuildStats {
-  std::size_t samples = 0;
+  std::size_t samples = 0;          ///< MT vertices: the graded samples, plus any inserted by recovery
+  std::size_t recovery_rounds = 0;  ///< finer levels added by topology recovery (0: not needed)
+  std::size_t recovery_inserted = 0;  ///< surface points inserted by it
   std::size_t dense_vertices = 0;
   std::size_t dense_triangles = 0;
   std::size_t removed = 0;
@@ -77,7 +82,7 @@ struct BuildResult {
 };
 
 /// `sampling` must come from sample_hierarchy on the same mesh. Throws TopologyError when
-/// RDT(P_h) is not homeomorphic to the input (topology recovery, §6.2, is not done yet).
+/// RDT(P_h) is not homeomorphic to the input and topology recovery does not repair it.
 [[nodiscard]] BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling,
                                    const BuildOptions& options = {});
 
