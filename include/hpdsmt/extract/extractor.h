@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Static and dynamic extractors (§3.2, §8 of the paper; the Multi-Tessellation library's
+// terms). Both give the same front for the same filter: the coarsest valid front that keeps
+// every needed sample (extract/filter.h). See docs/extraction.md.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "hpdsmt/extract/filter.h"
+#include "hpdsmt/extract/front.h"
+
+namespace hpdsmt {
+
+/// Where the static extractor starts walking.
+enum class WalkStart {
+  root,   ///< from T_0 (finest): coarsen node by node, in index order, each node whose
+          ///< predecessors are applied and which is not needed
+  drain,  ///< from the drain mesh (coarsest): refine, in decreasing index order, each needed
+          ///< node, un-applying first its applied descendants
+};
+
+struct StaticExtractionOptions {
+  WalkStart start = WalkStart::root;
+};
+
+struct Extraction {
+  std::vector<std::uint8_t> applied;       ///< per node: 1 when applied
+  std::vector<std::uint32_t> triangles;    ///< the front's triangles, in arc order
+  std::size_t applied_nodes = 0;           ///< root included
+  std::size_t needed_nodes = 0;            ///< nodes the filter needs
+  std::size_t node_steps = 0;              ///< nodes applied or un-applied by the walk
+};
+
+/// Throws InvalidArgument for an invalid filter (validate_filter).
+[[nodiscard]] Extraction extract_static(const MtGraph& graph, const ExtractionFilter& filter,
+                                        const StaticExtractionOptions& options = {});
+
+/// Keeps a front and moves it when the filter changes, touching only what changes: only the
+/// nodes whose needed state may change are tested (those near the old and the new lens when
+/// only the lens moved; all nodes otherwise), and only the nodes whose state flips and their
+/// triangles are touched. After every update the front equals extract_static's for the same
+/// filter.
+class DynamicExtractor {
+ public:
+  struct Update {
+    std::vector<std::uint32_t> added;    ///< triangles in the new front and not in the old
+    std::vector<std::uint32_t> removed;  ///< triangles in the old front and not in the new
+    std::size_t nodes_tested = 0;        ///< nodes whose needed state was evaluated
+    std::size_t nodes_applied = 0;       ///< coarsening steps
+    std::size_t nodes_unapplied = 0;     ///< refinement steps
+    bool full_scan = false;              ///< every node was tested (not only a lens move)
+  };
+
+  /// Starts at the front of `filter` (a full static extraction). The graph must outlive the
+  /// extractor. Throws InvalidArgument for an invalid filter.
+  DynamicExtractor(const MtGraph& graph, const ExtractionFilter& filter);
+
+  /// Moves the front to the one of `filter`; the returned record lives until the next call.
+  /// Throws InvalidArgument (and keeps the current front) for an invalid filter.
+  const Update& update(const ExtractionFilter& filter);
+
+  [[nodiscard]] const ExtractionFilter& filter() const { return filter_; }
+  [[nodiscard]] std::span<const std::uint8_t> applied() const { return applied_; }
+  /// The front's triangles, in no particular order (sorted_triangles for a canonical one).
+  [[nodiscard]] std::span<const std::uint32_t> triangles() const { return alive_; }
+  [[nodiscard]] std::vector<std::uint32_t> sorted_triangles() const;
+
+ private:
+  void collect_candidates(const ExtractionFilter& next, bool& full);
+  void unapply_closure();
+  void apply_closure();
+  void update_triangles();
+
+  const MtGraph* graph_;
+  ExtractionFilter filter_;
+  std::vector<std::uint8_t> applied_;
+  std::vector<std::uint8_t> needed_;
+  std::vector<std::uint32_t> alive_;      // triangles of the front
+  std::vector<std::uint32_t> alive_pos_;  // per triangle: index into alive_, or invalid
+  std::vector<std::uint32_t> mark_;       // per node: epoch of the last visit
+  std::uint32_t epoch_ = 0;
+  // Scratch reused between updates.
+  std::vector<std::uint32_t> candidates_, newly_needed_, newly_free_, flipped_, stack_;
+  Update last_;
+};
+
+}  // namespace hpdsmt

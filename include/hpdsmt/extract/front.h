@@ -1,0 +1,117 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Fronts of a multi-triangulation (§3.2 of the paper, Proposition 1) and the indexed DAG the
+// extractors walk. See docs/extraction.md.
+//
+// A front is given by the set S of applied nodes: S holds the root, not the drain, and is
+// closed under predecessors (a node is applied only after every node that creates a triangle
+// of its floor). Its mesh is the set of triangles whose creator is in S and whose destroyer
+// is not, i.e. the triangles labelling the arcs that leave S. Node 0 is the finest mesh, so
+// applying a node coarsens and un-applying it refines.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "hpdsmt/mesh/triangle_soup.h"
+#include "hpdsmt/mesh/vec3.h"
+#include "hpdsmt/mt/multi_triangulation.h"
+
+namespace hpdsmt {
+
+/// The DAG of an MT indexed for walking fronts: predecessors, successors, the triangles each
+/// node creates and destroys (flat CSR arrays), per-node sample data, the radius of every
+/// level and a uniform grid over the node samples for focus queries. Keeps a reference to the
+/// MT, which must outlive it and not change.
+class MtGraph {
+ public:
+  /// Throws InvalidArgument when the MT has fewer than two nodes or an index out of range.
+  explicit MtGraph(const MultiTriangulation& mt);
+
+  [[nodiscard]] const MultiTriangulation& mt() const { return *mt_; }
+  [[nodiscard]] std::uint32_t n_nodes() const { return static_cast<std::uint32_t>(node_radius_.size()); }
+  [[nodiscard]] std::uint32_t drain() const { return n_nodes() - 1; }
+
+  /// Nodes that create a triangle of this node's floor (arcs into it), ascending.
+  [[nodiscard]] std::span<const std::uint32_t> predecessors(std::uint32_t node) const {
+    return span(pred_, pred_first_, node);
+  }
+  /// Nodes that destroy a triangle this node creates (arcs out of it), ascending.
+  [[nodiscard]] std::span<const std::uint32_t> successors(std::uint32_t node) const {
+    return span(succ_, succ_first_, node);
+  }
+  /// Triangles the node creates / destroys (its floor), ascending.
+  [[nodiscard]] std::span<const std::uint32_t> created(std::uint32_t node) const {
+    return span(created_, created_first_, node);
+  }
+  [[nodiscard]] std::span<const std::uint32_t> floor(std::uint32_t node) const {
+    return span(floor_, floor_first_, node);
+  }
+
+  /// Position and radius of the sample a node removes (root and drain: origin, 0).
+  [[nodiscard]] const Vec3& position(std::uint32_t node) const { return node_position_[node]; }
+  [[nodiscard]] double radius(std::uint32_t node) const { return node_radius_[node]; }
+  [[nodiscard]] double max_node_radius() const { return max_node_radius_; }
+
+  /// Radius of each level, index = level (entry 0 unused, 0.0): the samples' radius, or for a
+  /// level that added no sample the geometric progression through the other levels.
+  [[nodiscard]] const std::vector<double>& level_radii() const { return level_radii_; }
+  [[nodiscard]] std::uint32_t finest_level() const { return static_cast<std::uint32_t>(level_radii_.size() - 1); }
+
+  /// Appends the non-root, non-drain nodes whose sample lies in the box [lo, hi] (a superset:
+  /// every node of the grid cells the box meets), ascending within each cell.
+  void nodes_near_box(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const;
+
+ private:
+  static std::span<const std::uint32_t> span(const std::vector<std::uint32_t>& data,
+                                             const std::vector<std::uint32_t>& first, std::uint32_t i) {
+    return {data.data() + first[i], first[i + 1] - first[i]};
+  }
+
+  const MultiTriangulation* mt_;
+  std::vector<std::uint32_t> pred_first_, pred_;
+  std::vector<std::uint32_t> succ_first_, succ_;
+  std::vector<std::uint32_t> created_first_, created_;
+  std::vector<std::uint32_t> floor_first_, floor_;
+  std::vector<Vec3> node_position_;
+  std::vector<double> node_radius_;
+  double max_node_radius_ = 0.0;
+  std::vector<double> level_radii_;
+  // Uniform grid over the node samples.
+  Vec3 grid_lo_;
+  double grid_cell_ = 1.0;
+  std::array<std::uint32_t, 3> grid_dims_{1, 1, 1};
+  std::vector<std::uint32_t> cell_first_, cell_nodes_;
+};
+
+/// Empty when `applied` (one flag per node) is a valid front: the root applied, the drain
+/// not, every applied node's predecessors applied; else the first violation.
+[[nodiscard]] std::string check_front(const MtGraph& graph, std::span<const std::uint8_t> applied);
+
+/// The triangles of the front (creator applied, destroyer not), read from the arcs leaving
+/// the applied set, in arc order (deterministic). `applied` must be a valid front.
+[[nodiscard]] std::vector<std::uint32_t> front_triangles(const MtGraph& graph, std::span<const std::uint8_t> applied);
+
+/// Proposition 6's bound on H(S, |front|) read from the nodes' `hausdorff_bound`: with m the
+/// largest applied node, every sample of the graded prefix ending with the sample of node m+1
+/// is in the front (node m+1 and all later ones are un-applied), so the bound of the prefix
+/// front {0..m} (node m+1's hausdorff_bound, "fronts just above this node") holds. When m+1 is
+/// the drain and its hausdorff_bound is not set (0), the covering radius beta of the graded
+/// prefix the drain mesh keeps is used. +infinity when that prefix is a coarsest-level prefix
+/// (beta is infinite on level 1).
+[[nodiscard]] double front_hausdorff_bound(const MtGraph& graph, std::span<const std::uint8_t> applied);
+
+/// A front's triangles as a compact mesh: the used samples only, renumbered in ascending
+/// sample order; `vertex_sample[i]` is the MT sample of vertex i and `face_triangle[f]` the MT
+/// triangle of face f (faces in the order given).
+struct FrontMesh {
+  TriangleSoup mesh;
+  std::vector<std::uint32_t> vertex_sample;
+  std::vector<std::uint32_t> face_triangle;
+};
+[[nodiscard]] FrontMesh front_mesh(const MultiTriangulation& mt, std::span<const std::uint32_t> triangles);
+
+}  // namespace hpdsmt
