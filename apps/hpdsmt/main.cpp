@@ -43,6 +43,7 @@ int run(int argc, char** argv) {
   add(&hpdsmt::cli::add_stats_command);
   add(&hpdsmt::cli::add_sample_command);
   add(&hpdsmt::cli::add_build_command);
+  add(&hpdsmt::cli::add_extract_command);
 
   try {
     app.parse(argc, argv);

@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "hpdsmt/io/mesh_io.h"
+#include "hpdsmt/mesh/validation.h"
 #include "test_paths.h"
 
 namespace {
@@ -51,7 +53,7 @@ const std::filesystem::path default_mesh = std::filesystem::path(HPDSMT_SOURCE_D
 }  // namespace
 
 TEST(Cli, HelpForEveryCommand) {
-  for (const char* cmd : {"--help", "info --help", "stats --help", "sample --help", "build --help"}) {
+  for (const char* cmd : {"--help", "info --help", "stats --help", "sample --help", "build --help", "extract --help"}) {
     const RunResult r = run(cmd);
     EXPECT_EQ(r.exit_code, 0) << cmd;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd << ": " << r.out;
@@ -285,4 +287,148 @@ TEST(Cli, BuildWritesAValidatedMtAndRefusesOpenMeshes) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("boundary edges"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+namespace {
+
+// The MT of the default mesh, built once for the extract tests.
+const std::filesystem::path& trefoil_model() {
+  static const std::filesystem::path model = [] {
+    const auto dir = hpdsmt::test::scratch_dir("cli_extract_model");
+    const auto file = dir / "trefoil.hmt";
+    const RunResult r = run("build " + quoted(default_mesh) + " -o " + quoted(file) + " -q");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return file;
+  }();
+  return model;
+}
+
+void expect_no_temporaries(const std::filesystem::path& dir) {
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+  }
+}
+
+}  // namespace
+
+TEST(Cli, ExtractUniformLensAndFieldMeshes) {
+  const auto& model = trefoil_model();
+  const auto dir = hpdsmt::test::scratch_dir("cli_extract");
+  // The range of uniform fronts: the drain (level 0 would be below level 1) and the root.
+  RunResult r = run("extract " + quoted(model) + " -o " + quoted(dir / "coarse.off") + " --level 1 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::size_t coarse = nlohmann::json::parse(r.out)["triangles"].get<std::size_t>();
+  r = run("extract " + quoted(model) + " -o " + quoted(dir / "fine.off") + " --radius 1e-9 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::size_t fine = nlohmann::json::parse(r.out)["triangles"].get<std::size_t>();
+  ASSERT_LT(coarse, fine);
+
+  const std::size_t budget = (coarse + fine) / 2;
+  const auto ply = dir / "budget.ply";
+  r = run("extract " + quoted(model) + " -o " + quoted(ply) + " --triangles " + std::to_string(budget) + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const std::size_t n = j["triangles"].get<std::size_t>();
+  EXPECT_LE(std::abs(static_cast<double>(n) - static_cast<double>(budget)), 0.15 * static_cast<double>(budget));
+  EXPECT_EQ(j["closed_manifold"], true);
+  EXPECT_EQ(j["genus"], 1);
+  EXPECT_EQ(j["bounds"]["violating_triangles"], 0);
+  EXPECT_GE(j["min_angle"].get<double>(), j["bounds"]["min_angle"].get<double>() - 1e-9);
+  EXPECT_LE(j["max_aspect_ratio"].get<double>(), j["bounds"]["aspect_ratio_max"].get<double>() + 1e-9);
+  EXPECT_GT(j["hausdorff_bound"].get<double>(), 0.0);
+  EXPECT_FALSE(j["levels"].empty());
+  // The file itself: the reported count, closed, genus 1, per-face level and node in the PLY.
+  const hpdsmt::TriangleSoup mesh = hpdsmt::read_mesh(ply);
+  EXPECT_EQ(mesh.triangles.size(), n);
+  const hpdsmt::TopologyReport topo = hpdsmt::analyze_topology(mesh);
+  EXPECT_TRUE(topo.is_closed_connected_oriented_manifold());
+  EXPECT_EQ(topo.isolated_vertices, 0u);
+  const std::string bytes = read_file(ply);
+  const std::string header = bytes.substr(0, bytes.find("end_header"));
+  EXPECT_NE(header.find("element face " + std::to_string(n) + "\nproperty list uchar int vertex_indices\n"
+                        "property int level\nproperty int node\n"),
+            std::string::npos)
+      << header;
+  // Same command, same bytes; the walk from the drain gives the same mesh.
+  const auto again = dir / "again.ply";
+  r = run("extract " + quoted(model) + " -o " + quoted(again) + " --triangles " + std::to_string(budget) +
+          " --start drain");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_file(again), bytes);
+
+  // A lens at the finest resolution adds triangles to the uniform front around it.
+  const hpdsmt::TriangleSoup input = hpdsmt::read_mesh(default_mesh);
+  const hpdsmt::Vec3 p = input.points[0];
+  const std::string box = std::to_string(p.x - 1) + "," + std::to_string(p.y - 1) + "," + std::to_string(p.z - 1) +
+                          "," + std::to_string(p.x + 1) + "," + std::to_string(p.y + 1) + "," + std::to_string(p.z + 1);
+  r = run("extract " + quoted(model) + " -o " + quoted(dir / "lens.obj") + " --triangles " + std::to_string(budget) +
+          " --lens-box " + box + " --lens-radius 1e-9 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto lens = nlohmann::json::parse(r.out);
+  EXPECT_GT(lens["triangles"].get<std::size_t>(), n);
+  EXPECT_LT(lens["triangles"].get<std::size_t>(), fine);
+  EXPECT_EQ(lens["bounds"]["violating_triangles"], 0);
+  EXPECT_EQ(lens["genus"], 1);
+
+  // Mean curvature: with the input given, and refused with another mesh.
+  r = run("extract " + quoted(model) + " -o " + quoted(dir / "field.off") + " --field mean-curvature --mesh " +
+          quoted(default_mesh) + " --min-radius 0.1 --max-radius 1 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto field = nlohmann::json::parse(r.out);
+  EXPECT_GT(field["triangles"].get<std::size_t>(), coarse);
+  EXPECT_EQ(field["bounds"]["violating_triangles"], 0);
+  const auto other = dir / "other.off";
+  write_file(other, "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  r = run("extract " + quoted(model) + " -o " + quoted(dir / "wrong.off") + " --field mean-curvature --mesh " +
+          quoted(other) + " --min-radius 0.1 --max-radius 1");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("is not the mesh"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "wrong.off"));
+  expect_no_temporaries(dir);
+}
+
+TEST(Cli, ExtractRefusesBrokenModelsAndBadOptions) {
+  const auto& model = trefoil_model();
+  const auto dir = hpdsmt::test::scratch_dir("cli_extract_bad");
+  const auto out = dir / "out.off";
+  const std::string model_bytes = read_file(model);
+  ASSERT_GT(model_bytes.size(), 1000u);
+  const auto truncated = dir / "truncated.hmt";
+  write_file(truncated, model_bytes.substr(0, model_bytes.size() / 2));
+  RunResult r = run("extract " + quoted(truncated) + " -o " + quoted(out) + " --level 3");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err.rfind("hpdsmt: error: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("truncated.hmt"), std::string::npos) << r.err;
+  std::string flipped = model_bytes;
+  flipped[flipped.size() / 2] = static_cast<char>(flipped[flipped.size() / 2] ^ 0x5a);
+  const auto corrupt = dir / "corrupt.hmt";
+  write_file(corrupt, flipped);
+  r = run("extract " + quoted(corrupt) + " -o " + quoted(out) + " --level 3");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("corrupt.hmt"), std::string::npos) << r.err;
+  r = run("extract " + quoted(dir / "missing.hmt") + " -o " + quoted(out) + " --level 3");
+  EXPECT_NE(r.exit_code, 0);
+  const std::string m = quoted(model) + " -o " + quoted(out);
+  for (const std::string& bad : {std::string("--level 0"), std::string("--level 100000"), std::string(""),
+                                 std::string("--lens-box 1,2,3 --lens-radius 0.1"),
+                                 std::string("--lens-box 0,0,0,1,1,x --lens-radius 0.1"),
+                                 std::string("--lens-sphere 0,0,0,1"), std::string("--lens-radius 0.1 --level 2"),
+                                 std::string("--field mean-curvature"),
+                                 std::string("--camera 1,2 --view-factor 0.1")}) {
+    r = run("extract " + m + " " + bad);
+    EXPECT_EQ(r.exit_code, 1) << bad << ": " << r.err;
+    EXPECT_EQ(r.err.rfind("hpdsmt: error: ", 0), 0u) << bad << ": " << r.err;
+  }
+  for (const std::string& usage : {std::string("--level 2 --radius 0.5"), std::string("--triangles -4"),
+                                   std::string("--radius 0"), std::string("--start middle --level 2"),
+                                   std::string("--lens-box 0,0,0,1,1,1 --lens-sphere 0,0,0,1 --lens-radius 1")}) {
+    r = run("extract " + m + " " + usage);
+    EXPECT_EQ(r.exit_code, 2) << usage << ": " << r.err;
+  }
+  r = run("extract " + quoted(model) + " -o " + quoted(dir / "out.stl") + " --level 2");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find(".off, .obj or .ply"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.stl"));
+  expect_no_temporaries(dir);
 }

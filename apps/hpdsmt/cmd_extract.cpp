@@ -1,0 +1,330 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `hpdsmt extract MODEL.hmt -o OUT.{off,obj,ply} [filter options]`: a static extraction from an
+// MT (issue 5). The filter options map onto ExtractionFilter; see docs/extraction.md.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "hpdsmt/extract/extractor.h"
+#include "hpdsmt/extract/scalar_field.h"
+#include "hpdsmt/io/load_surface.h"
+#include "hpdsmt/io/mesh_io.h"
+#include "hpdsmt/mesh/exceptions.h"
+#include "hpdsmt/mesh/validation.h"
+#include "hpdsmt/metrics/quality_bounds.h"
+#include "hpdsmt/metrics/triangle_quality.h"
+#include "hpdsmt/mt/hmt_file.h"
+#include "hpdsmt/util/hash.h"
+
+namespace hpdsmt::cli {
+
+namespace {
+
+struct ExtractArgs {
+  std::string model;
+  std::string output;
+  std::optional<std::uint32_t> level;
+  std::optional<double> radius;
+  std::optional<std::size_t> triangles;
+  std::string lens_box;
+  std::string lens_sphere;
+  std::optional<double> lens_radius;
+  std::string field;
+  std::string mesh;
+  std::optional<double> min_radius;
+  std::optional<double> max_radius;
+  double field_clamp = 0.05;
+  std::string camera;
+  double view_factor = 0.01;
+  double view_min_radius = 0.0;
+  std::string start = "root";
+  bool json = false;
+};
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// "a,b,c" -> exactly n finite numbers, or InvalidArgument naming the option.
+std::vector<double> parse_numbers(const std::string& text, std::size_t n, const char* option) {
+  std::vector<double> out;
+  std::stringstream in(text);
+  std::string piece;
+  while (std::getline(in, piece, ',')) {
+    std::size_t used = 0;
+    double x = 0.0;
+    try {
+      x = std::stod(piece, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    while (used < piece.size() && piece[used] == ' ') ++used;
+    if (used == 0 || used != piece.size() || !std::isfinite(x)) {
+      throw InvalidArgument(std::string(option) + ": '" + piece + "' is not a finite number");
+    }
+    out.push_back(x);
+  }
+  if (out.size() != n) {
+    throw InvalidArgument(std::string(option) + " takes " + std::to_string(n) + " comma-separated numbers, got '" +
+                          text + "'");
+  }
+  return out;
+}
+
+std::string lower_extension(const std::string& file) {
+  std::string ext = std::filesystem::path(file).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+// The ratio c the MT was built with: recorded by `hpdsmt build`, else read off the levels.
+double mt_ratio(const MultiTriangulation& mt, const MtGraph& graph) {
+  const nlohmann::json meta = nlohmann::json::parse(mt.metadata_json, nullptr, false);
+  if (meta.is_object() && meta.contains("options") && meta["options"].contains("ratio") &&
+      meta["options"]["ratio"].is_number()) {
+    return meta["options"]["ratio"].get<double>();
+  }
+  const auto& r = graph.level_radii();
+  if (r.size() >= 3 && r[1] > 0.0 && r[2] > 0.0) return r[2] / r[1];
+  return 1.0;
+}
+
+// The input mesh of the MT for a scalar field: --mesh, else the path recorded by `build`;
+// refused when its hash is not the one recorded.
+TriangleMesh input_mesh(const ExtractArgs& args, const MultiTriangulation& mt) {
+  const nlohmann::json meta = nlohmann::json::parse(mt.metadata_json, nullptr, false);
+  std::string recorded_hash, recorded_input;
+  if (meta.is_object()) {
+    if (meta.contains("input_hash_fnv1a64") && meta["input_hash_fnv1a64"].is_string()) {
+      recorded_hash = meta["input_hash_fnv1a64"].get<std::string>();
+    }
+    if (meta.contains("input") && meta["input"].is_string()) recorded_input = meta["input"].get<std::string>();
+  }
+  std::string file = args.mesh;
+  if (file.empty()) {
+    if (recorded_input.empty() || !std::filesystem::exists(recorded_input)) {
+      throw InvalidArgument("--field needs the mesh the MT was built from: give --mesh INPUT");
+    }
+    file = recorded_input;
+  }
+  if (!recorded_hash.empty() && file_hash_hex(file) != recorded_hash) {
+    throw InvalidArgument(file + " is not the mesh " + args.model + " was built from (its hash " + file_hash_hex(file) +
+                          " differs from the recorded " + recorded_hash + ")");
+  }
+  return load_closed_surface(file).mesh;
+}
+
+int run_extract(const ExtractArgs& args) {
+  const std::string ext = lower_extension(args.output);
+  if (ext != ".off" && ext != ".obj" && ext != ".ply") {
+    throw InvalidArgument("-o " + args.output + ": the output must end in .off, .obj or .ply");
+  }
+  const bool any_filter = args.level || args.radius || args.triangles || !args.lens_box.empty() ||
+                          !args.lens_sphere.empty() || !args.field.empty() || !args.camera.empty();
+  if (!any_filter) {
+    throw InvalidArgument("no filter: give --level, --radius or --triangles, a lens, --field or --camera");
+  }
+  const bool lens = !args.lens_box.empty() || !args.lens_sphere.empty();
+  if (lens != args.lens_radius.has_value()) {
+    throw InvalidArgument(lens ? "a lens needs --lens-radius" : "--lens-radius needs --lens-box or --lens-sphere");
+  }
+  if (!args.field.empty() && (!args.min_radius || !args.max_radius)) {
+    throw InvalidArgument("--field needs --min-radius and --max-radius");
+  }
+
+  auto t0 = Clock::now();
+  const MultiTriangulation mt = read_hmt(args.model);
+  const MtGraph graph(mt);
+  const double seconds_read = seconds_since(t0);
+
+  ExtractionFilter filter;
+  nlohmann::json filter_json = nlohmann::json::object();
+  std::optional<UniformFront> budget;
+  if (args.level) {
+    if (*args.level < 1 || *args.level > graph.finest_level()) {
+      throw InvalidArgument("--level " + std::to_string(*args.level) + ": the MT has levels 1 to " +
+                            std::to_string(graph.finest_level()));
+    }
+    filter.uniform_radius = graph.level_radii()[*args.level];
+    filter_json["level"] = *args.level;
+  } else if (args.radius) {
+    filter.uniform_radius = *args.radius;
+  } else if (args.triangles) {
+    budget = uniform_front_for_budget(graph, *args.triangles);
+    filter.uniform_radius = budget->radius;
+    filter_json["triangle_budget"] = {{"requested", *args.triangles},
+                                      {"level", budget->level},
+                                      {"uniform_triangles", budget->triangles}};
+  }
+  if (std::isfinite(filter.uniform_radius)) filter_json["uniform_radius"] = filter.uniform_radius;
+  if (lens) {
+    Lens l;
+    if (!args.lens_box.empty()) {
+      const std::vector<double> b = parse_numbers(args.lens_box, 6, "--lens-box");
+      l.shape = Lens::Shape::box;
+      l.box_min = {b[0], b[1], b[2]};
+      l.box_max = {b[3], b[4], b[5]};
+      filter_json["lens"] = {{"box", b}};
+    } else {
+      const std::vector<double> s = parse_numbers(args.lens_sphere, 4, "--lens-sphere");
+      l.shape = Lens::Shape::sphere;
+      l.center = {s[0], s[1], s[2]};
+      l.sphere_radius = s[3];
+      filter_json["lens"] = {{"sphere", s}};
+    }
+    l.radius = *args.lens_radius;
+    filter_json["lens"]["radius"] = l.radius;
+    filter.lens = l;
+  }
+  if (!args.field.empty()) {
+    const TriangleMesh input = input_mesh(args, mt);
+    std::vector<double> values;
+    if (args.field == "mean-curvature") {
+      values = mean_curvature(input);
+    } else {
+      values = read_scalar_values(args.field);
+      if (values.size() != input.n_vertices()) {
+        throw InvalidArgument(args.field + ": " + std::to_string(values.size()) + " values for the " +
+                              std::to_string(input.n_vertices()) + " vertices of the input mesh");
+      }
+    }
+    filter.sample_radius = std::make_shared<const std::vector<double>>(radii_from_values(
+        values_at_samples(mt, input, values),
+        {.min_radius = *args.min_radius, .max_radius = *args.max_radius, .clamp_quantile = args.field_clamp}));
+    filter_json["field"] = {{"source", args.field},
+                            {"min_radius", *args.min_radius},
+                            {"max_radius", *args.max_radius},
+                            {"clamp_quantile", args.field_clamp}};
+  }
+  if (!args.camera.empty()) {
+    const std::vector<double> c = parse_numbers(args.camera, 3, "--camera");
+    filter.view = ViewFilter{.camera = {c[0], c[1], c[2]},
+                             .radius_per_distance = args.view_factor,
+                             .min_radius = args.view_min_radius};
+    filter_json["view"] = {{"camera", c}, {"radius_per_distance", args.view_factor}, {"min_radius", args.view_min_radius}};
+  }
+
+  t0 = Clock::now();
+  const Extraction e = extract_static(graph, filter, {.start = args.start == "drain" ? WalkStart::drain : WalkStart::root});
+  const double seconds_extract = seconds_since(t0);
+
+  const FrontMesh front = front_mesh(mt, e.triangles);
+  std::vector<double> face_level, face_node;
+  face_level.reserve(e.triangles.size());
+  face_node.reserve(e.triangles.size());
+  for (std::uint32_t t : e.triangles) {
+    const MtTriangle& tri = mt.triangles[t];
+    std::uint32_t level = 0;
+    for (std::uint32_t v : tri.vertices) level = std::max(level, mt.samples[v].level);
+    face_level.push_back(level);
+    face_node.push_back(tri.creator);
+  }
+  t0 = Clock::now();
+  WriteOptions write_options;
+  if (ext == ".ply") write_options.face_properties = {{"level", face_level, true}, {"node", face_node, true}};
+  write_mesh(front.mesh, args.output, write_options);
+  const double seconds_write = seconds_since(t0);
+
+  const double ratio = mt_ratio(mt, graph);
+  const QualityStats q = triangle_quality(front.mesh);
+  const TopologyReport topo = analyze_topology(front.mesh);
+  const bool ratio_ok = ratio > 0.0 && ratio <= 1.0;
+  const BoundViolations v = ratio_ok ? count_bound_violations(front.mesh, ratio) : BoundViolations{};
+  const double bound = front_hausdorff_bound(graph, e.applied);
+  std::map<std::uint32_t, std::size_t> levels;
+  for (std::uint32_t s : front.vertex_sample) ++levels[mt.samples[s].level];
+
+  if (args.json) {
+    nlohmann::json j = report_header("extract", args.model);
+    j["output"] = args.output;
+    j["filter"] = filter_json;
+    j["walk_start"] = args.start;
+    j["triangles"] = front.mesh.triangles.size();
+    j["vertices"] = front.mesh.points.size();
+    nlohmann::json per_level = nlohmann::json::array();
+    for (const auto& [level, count] : levels) per_level.push_back({{"level", level}, {"vertices", count}});
+    j["levels"] = per_level;
+    j["min_angle"] = q.min_angle.min;
+    j["max_angle"] = q.max_angle.max;
+    j["max_aspect_ratio"] = q.aspect_ratio.max;
+    j["mean_aspect_ratio"] = q.aspect_ratio.mean;
+    j["closed_manifold"] = topo.is_closed_connected_oriented_manifold();
+    j["genus"] = topo.genus ? nlohmann::json(*topo.genus) : nlohmann::json(nullptr);
+    j["bounds"] = {{"ratio", ratio},
+                   {"aspect_ratio_max", ratio_ok ? aspect_ratio_bound(ratio) : 0.0},
+                   {"min_angle", ratio_ok ? min_angle_bound_degrees(ratio) : 0.0},
+                   {"max_angle", ratio_ok ? max_angle_bound_degrees(ratio) : 0.0},
+                   {"violating_triangles", v.violating_triangles}};
+    // JSON has no infinity: null means the bound is not finite (a coarsest-level prefix).
+    j["hausdorff_bound"] = std::isfinite(bound) ? nlohmann::json(bound) : nlohmann::json(nullptr);
+    j["nodes"] = {{"total", graph.n_nodes()}, {"applied", e.applied_nodes}, {"needed", e.needed_nodes}};
+    j["timings"] = {{"read", seconds_read}, {"extract", seconds_extract}, {"write", seconds_write}};
+    print_json(j);
+    return 0;
+  }
+  std::printf("%zu triangles, %zu vertices (levels %u .. %u); %zu of %u nodes applied\n", front.mesh.triangles.size(),
+              front.mesh.points.size(), levels.empty() ? 0U : levels.begin()->first,
+              levels.empty() ? 0U : levels.rbegin()->first, e.applied_nodes, graph.n_nodes());
+  if (budget) std::printf("triangle budget %zu: uniform level %u (%zu triangles)\n", *args.triangles, budget->level, budget->triangles);
+  std::printf("min angle %.2f deg, max aspect ratio %.3f; %zu triangles outside the bounds of c = %.3g\n",
+              q.min_angle.min, q.aspect_ratio.max, v.violating_triangles, ratio);
+  std::printf("hausdorff bound (Prop. 6) %s\nwrote %s\n", std::isfinite(bound) ? std::to_string(bound).c_str() : "none",
+              args.output.c_str());
+  return 0;
+}
+
+}  // namespace
+
+Runner add_extract_command(CLI::App& app) {
+  auto args = std::make_shared<ExtractArgs>();
+  CLI::App* sub = app.add_subcommand("extract", "Extract an adaptive mesh from an .hmt multi-triangulation");
+  sub->add_option("model", args->model, "Input .hmt file (from hpdsmt build)")->required()->check(CLI::ExistingFile);
+  sub->add_option("-o,--output", args->output, "Output mesh (.off, .obj, or .ply with per-face level and node)")
+      ->required();
+  auto* level = sub->add_option("--level", args->level, "Uniform: keep every sample of level <= W (1 = coarsest)");
+  auto* radius = sub->add_option("--radius", args->radius, "Uniform: keep every sample of radius >= R")
+                     ->check(CLI::PositiveNumber);
+  auto* triangles = sub->add_option("--triangles", args->triangles,
+                                    "Uniform: the level whose front has the triangle count closest to N")
+                        ->check(CLI::PositiveNumber);
+  level->excludes(radius)->excludes(triangles);
+  radius->excludes(triangles);
+  auto* box = sub->add_option("--lens-box", args->lens_box, "Lens box xmin,ymin,zmin,xmax,ymax,zmax");
+  auto* sphere = sub->add_option("--lens-sphere", args->lens_sphere, "Lens sphere cx,cy,cz,r");
+  box->excludes(sphere);
+  sub->add_option("--lens-radius", args->lens_radius, "Resolution inside the lens: keep samples of radius >= R")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--field", args->field,
+                  "Scalar field driving the radius: mean-curvature, or a file of one value per input vertex");
+  sub->add_option("--mesh", args->mesh, "The input mesh the MT was built from (for --field; checked by hash)")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--min-radius", args->min_radius, "Field: radius where the value is largest")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--max-radius", args->max_radius, "Field: radius where the value is smallest")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--field-clamp", args->field_clamp, "Field: clamp values to the [q, 1-q] quantiles first")
+      ->default_val(0.05)
+      ->check(CLI::Range(0.0, 0.49));
+  sub->add_option("--camera", args->camera, "View-dependent: camera position x,y,z");
+  sub->add_option("--view-factor", args->view_factor, "View-dependent: radius per unit distance to the camera")
+      ->default_val(0.01)
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--view-min-radius", args->view_min_radius, "View-dependent: smallest radius demanded")
+      ->default_val(0.0)
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--start", args->start, "Static walk from the root (coarsen) or the drain (refine); same result")
+      ->default_val("root")
+      ->check(CLI::IsMember({"root", "drain"}));
+  sub->add_flag("--json", args->json, "Print a JSON report on stdout");
+  return [args] { return run_extract(*args); };
+}
+
+}  // namespace hpdsmt::cli
