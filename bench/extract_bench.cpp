@@ -1,0 +1,131 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Extraction speed (issue 5): static extraction of the full-resolution front and of a lens
+// front, against dynamic updates for a lens moving in small steps. The MT is read from
+// $HPDSMT_BENCH_HMT when set (e.g. one written by `hpdsmt build`), else built from kitten.off
+// of the data folder at the default radius (a few seconds, not timed).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "hpdsmt/extract/extractor.h"
+#include "hpdsmt/io/load_surface.h"
+#include "hpdsmt/mt/build_mt.h"
+#include "hpdsmt/mt/hmt_file.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Model {
+  hpdsmt::MultiTriangulation mt;
+  std::unique_ptr<hpdsmt::MtGraph> graph;
+  hpdsmt::Vec3 lo, hi;
+  std::string error;
+};
+
+const Model& model() {
+  static const std::unique_ptr<Model> m = [] {
+    auto out = std::make_unique<Model>();
+    if (const char* env = std::getenv("HPDSMT_BENCH_HMT"); env != nullptr && *env != '\0') {
+      out->mt = hpdsmt::read_hmt(env);
+    } else {
+      const fs::path file = fs::path(HPDSMT_DATA_DIR) / "kitten.off";
+      if (!fs::exists(file)) {
+        out->error = "test data missing: " + file.string();
+        return out;
+      }
+      const hpdsmt::LoadedSurface s = hpdsmt::load_closed_surface(file);
+      out->mt = hpdsmt::build_mt(s.mesh, hpdsmt::sample_hierarchy(s.mesh, {})).mt;
+    }
+    out->graph = std::make_unique<hpdsmt::MtGraph>(out->mt);
+    out->lo = out->hi = out->mt.samples.front().position;
+    for (const hpdsmt::MtSample& p : out->mt.samples) {
+      out->lo = hpdsmt::component_min(out->lo, p.position);
+      out->hi = hpdsmt::component_max(out->hi, p.position);
+    }
+    return out;
+  }();
+  return *m;
+}
+
+// A box lens of a tenth of the diagonal at the finest resolution, centred at parameter s in
+// [0, 1] along the bounding box diagonal; the rest at the drain's resolution.
+hpdsmt::ExtractionFilter lens_filter(const Model& m, double s) {
+  const hpdsmt::Vec3 c = m.lo + (m.hi - m.lo) * (0.2 + 0.6 * s);
+  const double half = 0.05 * hpdsmt::distance(m.lo, m.hi);
+  hpdsmt::ExtractionFilter f;
+  f.lens = hpdsmt::Lens{.shape = hpdsmt::Lens::Shape::box,
+                        .box_min = c - hpdsmt::Vec3{half, half, half},
+                        .box_max = c + hpdsmt::Vec3{half, half, half},
+                        .radius = 1e-12};
+  return f;
+}
+
+void static_full_resolution(benchmark::State& state) {
+  const Model& m = model();
+  if (!m.error.empty()) {
+    state.SkipWithError(m.error.c_str());
+    return;
+  }
+  std::size_t triangles = 0;
+  for (auto _ : state) {
+    const hpdsmt::Extraction e = hpdsmt::extract_static(*m.graph, {.uniform_radius = 1e-12});
+    triangles = e.triangles.size();
+    benchmark::DoNotOptimize(e.triangles.data());
+  }
+  state.counters["triangles"] = static_cast<double>(triangles);
+  state.counters["triangles/s"] = benchmark::Counter(
+      static_cast<double>(triangles) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void static_lens(benchmark::State& state) {
+  const Model& m = model();
+  if (!m.error.empty()) {
+    state.SkipWithError(m.error.c_str());
+    return;
+  }
+  std::size_t triangles = 0;
+  int step = 0;
+  for (auto _ : state) {
+    const hpdsmt::Extraction e = hpdsmt::extract_static(*m.graph, lens_filter(m, (step++ % 200) / 200.0));
+    triangles = e.triangles.size();
+    benchmark::DoNotOptimize(e.triangles.data());
+  }
+  state.counters["triangles"] = static_cast<double>(triangles);
+}
+
+// One update per iteration: the lens moves by 1/200 of its path (a fraction of its size).
+void dynamic_lens_step(benchmark::State& state) {
+  const Model& m = model();
+  if (!m.error.empty()) {
+    state.SkipWithError(m.error.c_str());
+    return;
+  }
+  hpdsmt::DynamicExtractor dyn(*m.graph, lens_filter(m, 0.0));
+  std::size_t changed = 0, tested = 0;
+  int step = 0;
+  for (auto _ : state) {
+    ++step;
+    const double s = (step % 400 < 200 ? step % 200 : 200 - step % 200) / 200.0;  // back and forth
+    const auto& u = dyn.update(lens_filter(m, s));
+    changed += u.added.size() + u.removed.size();
+    tested += u.nodes_tested;
+  }
+  const auto n = static_cast<double>(state.iterations());
+  state.counters["front_triangles"] = static_cast<double>(dyn.triangles().size());
+  state.counters["changed_triangles/step"] = static_cast<double>(changed) / n;
+  state.counters["nodes_tested/step"] = static_cast<double>(tested) / n;
+  state.counters["nodes"] = static_cast<double>(m.graph->n_nodes());
+}
+
+}  // namespace
+
+BENCHMARK(static_full_resolution)->Unit(benchmark::kMillisecond);
+BENCHMARK(static_lens)->Unit(benchmark::kMillisecond);
+BENCHMARK(dynamic_lens_step)->Unit(benchmark::kMicrosecond);
+BENCHMARK_MAIN();
