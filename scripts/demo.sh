@@ -18,4 +18,17 @@ echo "== hpdsmt sample $mesh -o $out/samples.ply"
 "$hpdsmt" sample "$mesh" -o "$out/samples.ply"
 echo "== hpdsmt build $mesh -o $out/model.hmt (experimental)"
 "$hpdsmt" build "$mesh" -o "$out/model.hmt"
-echo "== wrote $out/stats.json, $out/samples.ply and $out/model.hmt"
+# Three uniform meshes by triangle budget and a magnifying lens at the finest resolution over
+# the coarsest of them (the lens sphere is placed for the default trefoil; another mesh gets
+# none), each with its Table 1 measures against the input.
+for n in 400 700 1000; do
+  echo "== hpdsmt extract $out/model.hmt -o $out/uniform_$n.ply --triangles $n"
+  "$hpdsmt" extract "$out/model.hmt" -o "$out/uniform_$n.ply" --triangles "$n"
+  "$hpdsmt" stats "$out/uniform_$n.ply" --reference "$mesh"
+done
+if [ "$mesh" = "$root/data/trefoil.off" ]; then
+  echo "== hpdsmt extract $out/model.hmt -o $out/lens.ply --triangles 400 --lens-sphere 2,0,0,1.2 --lens-radius 0.01"
+  "$hpdsmt" extract "$out/model.hmt" -o "$out/lens.ply" --triangles 400 --lens-sphere 2,0,0,1.2 --lens-radius 0.01
+  "$hpdsmt" stats "$out/lens.ply" --reference "$mesh"
+fi
+echo "== wrote $out/stats.json, $out/samples.ply, $out/model.hmt and the extracted meshes in $out"

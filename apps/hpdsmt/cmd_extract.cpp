@@ -51,7 +51,9 @@ struct ExtractArgs {
 };
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 // "a,b,c" -> exactly n finite numbers, or InvalidArgument naming the option.
 std::vector<double> parse_numbers(const std::string& text, std::size_t n, const char* option) {
@@ -73,15 +75,16 @@ std::vector<double> parse_numbers(const std::string& text, std::size_t n, const 
     out.push_back(x);
   }
   if (out.size() != n) {
-    throw InvalidArgument(std::string(option) + " takes " + std::to_string(n) + " comma-separated numbers, got '" +
-                          text + "'");
+    throw InvalidArgument(std::string(option) + " takes " + std::to_string(n) +
+                          " comma-separated numbers, got '" + text + "'");
   }
   return out;
 }
 
 std::string lower_extension(const std::string& file) {
   std::string ext = std::filesystem::path(file).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
 }
 
@@ -106,7 +109,8 @@ TriangleMesh input_mesh(const ExtractArgs& args, const MultiTriangulation& mt) {
     if (meta.contains("input_hash_fnv1a64") && meta["input_hash_fnv1a64"].is_string()) {
       recorded_hash = meta["input_hash_fnv1a64"].get<std::string>();
     }
-    if (meta.contains("input") && meta["input"].is_string()) recorded_input = meta["input"].get<std::string>();
+    if (meta.contains("input") && meta["input"].is_string())
+      recorded_input = meta["input"].get<std::string>();
   }
   std::string file = args.mesh;
   if (file.empty()) {
@@ -116,8 +120,8 @@ TriangleMesh input_mesh(const ExtractArgs& args, const MultiTriangulation& mt) {
     file = recorded_input;
   }
   if (!recorded_hash.empty() && file_hash_hex(file) != recorded_hash) {
-    throw InvalidArgument(file + " is not the mesh " + args.model + " was built from (its hash " + file_hash_hex(file) +
-                          " differs from the recorded " + recorded_hash + ")");
+    throw InvalidArgument(file + " is not the mesh " + args.model + " was built from (its hash " +
+                          file_hash_hex(file) + " differs from the recorded " + recorded_hash + ")");
   }
   return load_closed_surface(file).mesh;
 }
@@ -134,7 +138,8 @@ int run_extract(const ExtractArgs& args) {
   }
   const bool lens = !args.lens_box.empty() || !args.lens_sphere.empty();
   if (lens != args.lens_radius.has_value()) {
-    throw InvalidArgument(lens ? "a lens needs --lens-radius" : "--lens-radius needs --lens-box or --lens-sphere");
+    throw InvalidArgument(lens ? "a lens needs --lens-radius"
+                               : "--lens-radius needs --lens-box or --lens-sphere");
   }
   if (!args.field.empty() && (!args.min_radius || !args.max_radius)) {
     throw InvalidArgument("--field needs --min-radius and --max-radius");
@@ -160,9 +165,8 @@ int run_extract(const ExtractArgs& args) {
   } else if (args.triangles) {
     budget = uniform_front_for_budget(graph, *args.triangles);
     filter.uniform_radius = budget->radius;
-    filter_json["triangle_budget"] = {{"requested", *args.triangles},
-                                      {"level", budget->level},
-                                      {"uniform_triangles", budget->triangles}};
+    filter_json["triangle_budget"] = {
+        {"requested", *args.triangles}, {"level", budget->level}, {"uniform_triangles", budget->triangles}};
   }
   if (std::isfinite(filter.uniform_radius)) filter_json["uniform_radius"] = filter.uniform_radius;
   if (lens) {
@@ -196,9 +200,10 @@ int run_extract(const ExtractArgs& args) {
                               std::to_string(input.n_vertices()) + " vertices of the input mesh");
       }
     }
-    filter.sample_radius = std::make_shared<const std::vector<double>>(radii_from_values(
-        values_at_samples(mt, input, values),
-        {.min_radius = *args.min_radius, .max_radius = *args.max_radius, .clamp_quantile = args.field_clamp}));
+    filter.sample_radius = std::make_shared<const std::vector<double>>(
+        radii_from_values(values_at_samples(mt, input, values), {.min_radius = *args.min_radius,
+                                                                 .max_radius = *args.max_radius,
+                                                                 .clamp_quantile = args.field_clamp}));
     filter_json["field"] = {{"source", args.field},
                             {"min_radius", *args.min_radius},
                             {"max_radius", *args.max_radius},
@@ -209,11 +214,13 @@ int run_extract(const ExtractArgs& args) {
     filter.view = ViewFilter{.camera = {c[0], c[1], c[2]},
                              .radius_per_distance = args.view_factor,
                              .min_radius = args.view_min_radius};
-    filter_json["view"] = {{"camera", c}, {"radius_per_distance", args.view_factor}, {"min_radius", args.view_min_radius}};
+    filter_json["view"] = {
+        {"camera", c}, {"radius_per_distance", args.view_factor}, {"min_radius", args.view_min_radius}};
   }
 
   t0 = Clock::now();
-  const Extraction e = extract_static(graph, filter, {.start = args.start == "drain" ? WalkStart::drain : WalkStart::root});
+  const Extraction e =
+      extract_static(graph, filter, {.start = args.start == "drain" ? WalkStart::drain : WalkStart::root});
   const double seconds_extract = seconds_since(t0);
 
   const FrontMesh front = front_mesh(mt, e.triangles);
@@ -270,14 +277,17 @@ int run_extract(const ExtractArgs& args) {
     print_json(j);
     return 0;
   }
-  std::printf("%zu triangles, %zu vertices (levels %u .. %u); %zu of %u nodes applied\n", front.mesh.triangles.size(),
-              front.mesh.points.size(), levels.empty() ? 0U : levels.begin()->first,
-              levels.empty() ? 0U : levels.rbegin()->first, e.applied_nodes, graph.n_nodes());
-  if (budget) std::printf("triangle budget %zu: uniform level %u (%zu triangles)\n", *args.triangles, budget->level, budget->triangles);
+  std::printf("%zu triangles, %zu vertices (levels %u .. %u); %zu of %u nodes applied\n",
+              front.mesh.triangles.size(), front.mesh.points.size(),
+              levels.empty() ? 0U : levels.begin()->first, levels.empty() ? 0U : levels.rbegin()->first,
+              e.applied_nodes, graph.n_nodes());
+  if (budget)
+    std::printf("triangle budget %zu: uniform level %u (%zu triangles)\n", *args.triangles, budget->level,
+                budget->triangles);
   std::printf("min angle %.2f deg, max aspect ratio %.3f; %zu triangles outside the bounds of c = %.3g\n",
               q.min_angle.min, q.aspect_ratio.max, v.violating_triangles, ratio);
-  std::printf("hausdorff bound (Prop. 6) %s\nwrote %s\n", std::isfinite(bound) ? std::to_string(bound).c_str() : "none",
-              args.output.c_str());
+  std::printf("hausdorff bound (Prop. 6) %s\nwrote %s\n",
+              std::isfinite(bound) ? std::to_string(bound).c_str() : "none", args.output.c_str());
   return 0;
 }
 
@@ -286,10 +296,14 @@ int run_extract(const ExtractArgs& args) {
 Runner add_extract_command(CLI::App& app) {
   auto args = std::make_shared<ExtractArgs>();
   CLI::App* sub = app.add_subcommand("extract", "Extract an adaptive mesh from an .hmt multi-triangulation");
-  sub->add_option("model", args->model, "Input .hmt file (from hpdsmt build)")->required()->check(CLI::ExistingFile);
-  sub->add_option("-o,--output", args->output, "Output mesh (.off, .obj, or .ply with per-face level and node)")
+  sub->add_option("model", args->model, "Input .hmt file (from hpdsmt build)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option("-o,--output", args->output,
+                  "Output mesh (.off, .obj, or .ply with per-face level and node)")
       ->required();
-  auto* level = sub->add_option("--level", args->level, "Uniform: keep every sample of level <= W (1 = coarsest)");
+  auto* level =
+      sub->add_option("--level", args->level, "Uniform: keep every sample of level <= W (1 = coarsest)");
   auto* radius = sub->add_option("--radius", args->radius, "Uniform: keep every sample of radius >= R")
                      ->check(CLI::PositiveNumber);
   auto* triangles = sub->add_option("--triangles", args->triangles,
@@ -300,7 +314,8 @@ Runner add_extract_command(CLI::App& app) {
   auto* box = sub->add_option("--lens-box", args->lens_box, "Lens box xmin,ymin,zmin,xmax,ymax,zmax");
   auto* sphere = sub->add_option("--lens-sphere", args->lens_sphere, "Lens sphere cx,cy,cz,r");
   box->excludes(sphere);
-  sub->add_option("--lens-radius", args->lens_radius, "Resolution inside the lens: keep samples of radius >= R")
+  sub->add_option("--lens-radius", args->lens_radius,
+                  "Resolution inside the lens: keep samples of radius >= R")
       ->check(CLI::PositiveNumber);
   sub->add_option("--field", args->field,
                   "Scalar field driving the radius: mean-curvature, or a file of one value per input vertex");
@@ -314,13 +329,15 @@ Runner add_extract_command(CLI::App& app) {
       ->default_val(0.05)
       ->check(CLI::Range(0.0, 0.49));
   sub->add_option("--camera", args->camera, "View-dependent: camera position x,y,z");
-  sub->add_option("--view-factor", args->view_factor, "View-dependent: radius per unit distance to the camera")
+  sub->add_option("--view-factor", args->view_factor,
+                  "View-dependent: radius per unit distance to the camera")
       ->default_val(0.01)
       ->check(CLI::PositiveNumber);
   sub->add_option("--view-min-radius", args->view_min_radius, "View-dependent: smallest radius demanded")
       ->default_val(0.0)
       ->check(CLI::NonNegativeNumber);
-  sub->add_option("--start", args->start, "Static walk from the root (coarsen) or the drain (refine); same result")
+  sub->add_option("--start", args->start,
+                  "Static walk from the root (coarsen) or the drain (refine); same result")
       ->default_val("root")
       ->check(CLI::IsMember({"root", "drain"}));
   sub->add_flag("--json", args->json, "Print a JSON report on stdout");

@@ -41,7 +41,8 @@ std::size_t unapply_descendants(const MtGraph& graph, std::uint32_t seed, std::v
 
 }  // namespace
 
-Extraction extract_static(const MtGraph& graph, const ExtractionFilter& filter, const StaticExtractionOptions& options) {
+Extraction extract_static(const MtGraph& graph, const ExtractionFilter& filter,
+                          const StaticExtractionOptions& options) {
   validate_filter(filter, graph.mt());
   Extraction out;
   const std::uint32_t drain = graph.drain();
@@ -74,7 +75,8 @@ Extraction extract_static(const MtGraph& graph, const ExtractionFilter& filter, 
     std::fill(out.applied.begin(), out.applied.end() - 1, std::uint8_t{1});
     std::vector<std::uint32_t> mark(graph.n_nodes(), 0), stack, flipped;
     for (std::uint32_t j = drain; j-- > 1;) {
-      if (needed[j] != 0) out.node_steps += unapply_descendants(graph, j, out.applied, mark, 1, stack, flipped);
+      if (needed[j] != 0)
+        out.node_steps += unapply_descendants(graph, j, out.applied, mark, 1, stack, flipped);
     }
   }
   for (std::uint8_t a : out.applied) out.applied_nodes += a;
@@ -159,7 +161,7 @@ void DynamicExtractor::unapply_closure() {
 // it. Popping the smallest index first applies every predecessor before its successors.
 void DynamicExtractor::apply_closure() {
   std::priority_queue<std::uint32_t, std::vector<std::uint32_t>, std::greater<>> heap(std::greater<>(),
-                                                                                       std::move(newly_free_));
+                                                                                      std::move(newly_free_));
   while (!heap.empty()) {
     const std::uint32_t j = heap.top();
     heap.pop();

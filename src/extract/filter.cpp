@@ -26,7 +26,8 @@ Vec3 Lens::bounds_max() const {
 double demanded_radius(const ExtractionFilter& filter, const MtGraph& graph, std::uint32_t node) {
   double demand = filter.uniform_radius;
   const Vec3& p = graph.position(node);
-  if (filter.lens && filter.lens->distance(p) <= graph.radius(node)) demand = std::min(demand, filter.lens->radius);
+  if (filter.lens && filter.lens->distance(p) <= graph.radius(node))
+    demand = std::min(demand, filter.lens->radius);
   if (filter.sample_radius) demand = std::min(demand, (*filter.sample_radius)[graph.mt().nodes[node].sample]);
   if (filter.view) {
     const ViewFilter& v = *filter.view;
@@ -38,8 +39,9 @@ double demanded_radius(const ExtractionFilter& filter, const MtGraph& graph, std
 void validate_filter(const ExtractionFilter& filter, const MultiTriangulation& mt) {
   const auto positive = [](double r) { return !std::isnan(r) && r > 0.0; };
   if (!positive(filter.uniform_radius)) {
-    throw InvalidArgument("extraction filter: the uniform radius must be positive (infinity: no demand), got " +
-                          std::to_string(filter.uniform_radius));
+    throw InvalidArgument(
+        "extraction filter: the uniform radius must be positive (infinity: no demand), got " +
+        std::to_string(filter.uniform_radius));
   }
   if (filter.lens) {
     const Lens& l = *filter.lens;
@@ -47,7 +49,8 @@ void validate_filter(const ExtractionFilter& filter, const MultiTriangulation& m
       throw InvalidArgument("extraction filter: the lens radius must be positive and finite");
     }
     if (l.shape == Lens::Shape::box) {
-      if (!is_finite(l.box_min) || !is_finite(l.box_max)) throw InvalidArgument("extraction filter: the lens box is not finite");
+      if (!is_finite(l.box_min) || !is_finite(l.box_max))
+        throw InvalidArgument("extraction filter: the lens box is not finite");
       if (!(l.box_min.x <= l.box_max.x && l.box_min.y <= l.box_max.y && l.box_min.z <= l.box_max.z)) {
         throw InvalidArgument("extraction filter: the lens box has a minimum above its maximum");
       }

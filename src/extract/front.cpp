@@ -33,7 +33,8 @@ MtGraph::MtGraph(const MultiTriangulation& mt) : mt_(&mt) {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
   pairs.reserve(mt.arcs.size());
   for (const MtArc& a : mt.arcs) {
-    if (a.from >= n || a.to >= n || a.from >= a.to) throw InvalidArgument("MtGraph: an arc is out of range or backwards");
+    if (a.from >= n || a.to >= n || a.from >= a.to)
+      throw InvalidArgument("MtGraph: an arc is out of range or backwards");
     pairs.emplace_back(a.from, a.to);
   }
   build_csr(n, pairs, succ_first_, succ_);
@@ -102,6 +103,7 @@ MtGraph::MtGraph(const MultiTriangulation& mt) : mt_(&mt) {
                         std::max(extent.z, longest * 1e-3);
   grid_cell_ = std::max(std::cbrt(volume / std::max(1.0, inner / 2.0)), longest / 1024.0);
   grid_lo_ = lo;
+  grid_hi_ = hi;
   for (int a = 0; a < 3; ++a) {
     grid_dims_[a] = static_cast<std::uint32_t>(std::min(1024.0, std::floor(extent[a] / grid_cell_) + 1.0));
   }
@@ -124,7 +126,9 @@ void MtGraph::nodes_near_box(const Vec3& lo, const Vec3& hi, std::vector<std::ui
     const double max_cell = static_cast<double>(grid_dims_[a] - 1);
     const double f0 = std::floor((lo[a] - grid_lo_[a]) / grid_cell_);
     const double f1 = std::floor((hi[a] - grid_lo_[a]) / grid_cell_);
-    if (f1 < 0.0 || f0 > max_cell) return;  // the box misses the grid (the grid is clamped)
+    // Every node lies in [grid_lo_, grid_hi_]; the last cell also holds any node beyond the
+    // capped grid, so only a box entirely outside that range can be skipped.
+    if (hi[a] < grid_lo_[a] || lo[a] > grid_hi_[a]) return;
     c0[a] = static_cast<std::uint32_t>(std::clamp(f0, 0.0, max_cell));
     c1[a] = static_cast<std::uint32_t>(std::clamp(f1, 0.0, max_cell));
   }

@@ -34,7 +34,8 @@ std::vector<double> mean_curvature(const TriangleMesh& mesh) {
       const int j = (i + 1) % 3;
       const int k = (i + 2) % 3;
       if (obtuse < 0) {
-        area[v[i].idx] += (squared_distance(p[i], p[k]) * cot[j] + squared_distance(p[i], p[j]) * cot[k]) / 8.0;
+        area[v[i].idx] +=
+            (squared_distance(p[i], p[k]) * cot[j] + squared_distance(p[i], p[j]) * cot[k]) / 8.0;
       } else {
         area[v[i].idx] += obtuse == i ? a / 2.0 : a / 4.0;
       }
@@ -70,7 +71,8 @@ std::vector<double> values_at_samples(const MultiTriangulation& mt, const Triang
 }
 
 std::vector<double> radii_from_values(const std::vector<double>& values, const FieldMapping& mapping) {
-  if (!(mapping.min_radius > 0.0) || !(mapping.min_radius <= mapping.max_radius) || !std::isfinite(mapping.max_radius)) {
+  if (!(mapping.min_radius > 0.0) || !(mapping.min_radius <= mapping.max_radius) ||
+      !std::isfinite(mapping.max_radius)) {
     throw InvalidArgument("scalar field: need 0 < min radius <= max radius (finite)");
   }
   if (!(mapping.clamp_quantile >= 0.0 && mapping.clamp_quantile < 0.5)) {
@@ -107,7 +109,8 @@ std::vector<double> read_scalar_values(const std::filesystem::path& file) {
     while (tokens.next(token)) {
       double x = 0.0;
       if (!io_detail::parse_double(token, x) || !std::isfinite(x)) {
-        in.fail_line(in.line_number(), io_detail::str_cat("not a finite number: ", io_detail::quoted_text(token)));
+        in.fail_line(in.line_number(),
+                     io_detail::str_cat("not a finite number: ", io_detail::quoted_text(token)));
       }
       out.push_back(x);
     }

@@ -28,8 +28,8 @@ struct MtFixture {
   std::unique_ptr<MtGraph> graph;
 };
 
-inline std::unique_ptr<MtFixture> make_fixture(const std::string& name, const TriangleSoup& soup, double finest_radius,
-                                               long long genus) {
+inline std::unique_ptr<MtFixture> make_fixture(const std::string& name, const TriangleSoup& soup,
+                                               double finest_radius, long long genus) {
   auto f = std::make_unique<MtFixture>();
   f->name = name;
   f->mesh = TriangleMesh::from_soup(soup);
@@ -69,7 +69,8 @@ inline std::vector<std::uint32_t> front_by_definition(const MultiTriangulation& 
 
 /// Every extracted mesh: closed, connected, oriented manifold of the genus, every triangle
 /// within the shape bounds of the ratio.
-inline void expect_good_front(const MtFixture& f, std::span<const std::uint32_t> triangles, const std::string& what) {
+inline void expect_good_front(const MtFixture& f, std::span<const std::uint32_t> triangles,
+                              const std::string& what) {
   const FrontMesh m = front_mesh(f.mt, triangles);
   const TopologyReport t = analyze_topology(m.mesh);
   EXPECT_TRUE(t.is_closed_connected_oriented_manifold()) << f.name << " " << what;

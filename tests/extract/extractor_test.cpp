@@ -12,6 +12,7 @@
 #include "extract_test_support.h"
 #include "hpdsmt/extract/scalar_field.h"
 #include "hpdsmt/mesh/exceptions.h"
+#include "hpdsmt/metrics/hausdorff.h"
 #include "hpdsmt/util/random.h"
 
 using namespace hpdsmt;
@@ -20,7 +21,9 @@ using hpdsmt::test::sorted;
 
 namespace {
 
-std::vector<const MtFixture*> fixtures() { return {&hpdsmt::test::sphere_mt(), &hpdsmt::test::torus_mt()}; }
+std::vector<const MtFixture*> fixtures() {
+  return {&hpdsmt::test::sphere_mt(), &hpdsmt::test::torus_mt()};
+}
 
 // Mean edge length of the front's triangles whose centroid satisfies `where`.
 template <class Where>
@@ -94,8 +97,9 @@ TEST(Extract, HundredsOfRandomValidFronts) {
   for (const MtFixture* f : fixtures()) {
     const MtGraph& g = *f->graph;
     Random rng(42, f->mt.nodes.size());
-    std::vector<std::uint8_t> applied(g.n_nodes(), 0);
-    applied[0] = 1;
+    // Start at the root front: every sample demanded.
+    std::vector<std::uint8_t> applied = extract_static(g, {.uniform_radius = 1e-300}).applied;
+    ASSERT_EQ(std::count(applied.begin(), applied.end(), 1), 1);
     std::size_t checked = 0, moves = 0;
     // Random refinements and coarsenings of single nodes, each allowed only when it keeps the
     // front valid; phases drift coarse then fine so that the walk covers the whole range.
@@ -145,7 +149,8 @@ TEST(Extract, DynamicUpdatesMatchStaticExtraction) {
     };
     const double size = distance(lo, hi);
     auto field = std::make_shared<std::vector<double>>();
-    for (const MtSample& s : f->mt.samples) field->push_back(levels[1].radius * (0.3 + 0.7 * std::abs(s.position.x) / hi.x));
+    for (const MtSample& s : f->mt.samples)
+      field->push_back(levels[1].radius * (0.3 + 0.7 * std::abs(s.position.x) / hi.x));
 
     ExtractionFilter filter{.uniform_radius = levels[2].radius};
     DynamicExtractor dyn(g, filter);
@@ -159,8 +164,9 @@ TEST(Extract, DynamicUpdatesMatchStaticExtraction) {
         filter.uniform_radius = levels[rng.below(levels.size())].radius;
       } else if (kind <= 2 || !filter.lens) {
         // Move (or create) a box lens a small step: the incremental case.
-        const Vec3 c = filter.lens ? (lens.box_min + lens.box_max) / 2.0 + (random_point() - (lo + hi) / 2.0) * 0.1
-                                   : random_point();
+        const Vec3 c = filter.lens
+                           ? (lens.box_min + lens.box_max) / 2.0 + (random_point() - (lo + hi) / 2.0) * 0.1
+                           : random_point();
         const double half = size * (0.05 + 0.1 * rng.uniform());
         lens.shape = Lens::Shape::box;
         lens.box_min = c - Vec3{half, half, half};
@@ -168,14 +174,18 @@ TEST(Extract, DynamicUpdatesMatchStaticExtraction) {
         lens.radius = levels[levels.size() - 1 - rng.below(4)].radius;
         filter.lens = lens;
       } else if (kind == 3) {
-        Lens sphere{.shape = Lens::Shape::sphere, .center = random_point(), .sphere_radius = size * 0.2 * rng.uniform(),
+        Lens sphere{.shape = Lens::Shape::sphere,
+                    .center = random_point(),
+                    .sphere_radius = size * 0.2 * rng.uniform(),
                     .radius = levels.back().radius};
         lens = sphere;
         filter.lens = sphere;
       } else if (kind == 4) {
-        filter.view = rng.uniform() < 0.5 ? std::nullopt
-                                          : std::optional<ViewFilter>(ViewFilter{.camera = random_point() * 2.0,
-                                                                                 .radius_per_distance = 0.05 + 0.1 * rng.uniform()});
+        filter.view =
+            rng.uniform() < 0.5
+                ? std::nullopt
+                : std::optional<ViewFilter>(ViewFilter{.camera = random_point() * 2.0,
+                                                       .radius_per_distance = 0.05 + 0.1 * rng.uniform()});
       } else {
         filter.sample_radius = filter.sample_radius ? nullptr : field;
       }
@@ -201,7 +211,8 @@ TEST(Extract, DynamicUpdatesMatchStaticExtraction) {
     }
     // Lens moves test only the nodes near the lenses.
     ASSERT_GT(lens_moves, 0u);
-    EXPECT_LT(static_cast<double>(lens_tested) / static_cast<double>(lens_moves), 0.8 * (g.n_nodes() - 2)) << f->name;
+    EXPECT_LT(static_cast<double>(lens_tested) / static_cast<double>(lens_moves), 0.8 * (g.n_nodes() - 2))
+        << f->name;
   }
 }
 
@@ -236,8 +247,8 @@ TEST(Extract, LensIsFinerInsideThanOutside) {
     const double coarse = mean_edge_length(f->mt, e.triangles, far_outside);
     const double root_inside = mean_edge_length(f->mt, f->graph->created(0), inside);
     const double plain_inside = mean_edge_length(f->mt, plain.triangles, inside);
-    std::printf("%s lens: mean edge inside %.4f (root %.4f, without lens %.4f), outside %.4f\n", f->name.c_str(), fine,
-                root_inside, plain_inside, coarse);
+    std::printf("%s lens: mean edge inside %.4f (root %.4f, without lens %.4f), outside %.4f\n",
+                f->name.c_str(), fine, root_inside, plain_inside, coarse);
     EXPECT_LT(fine, 0.85 * coarse) << f->name;
     EXPECT_LT(fine, 0.85 * plain_inside) << f->name;
     EXPECT_LT(fine, 1.05 * root_inside) << f->name;
@@ -245,12 +256,15 @@ TEST(Extract, LensIsFinerInsideThanOutside) {
     EXPECT_NEAR(mean_edge_length(f->mt, plain.triangles, far_outside), coarse, 0.05 * coarse);
     // A sphere lens of the same resolution refines around its centre.
     ExtractionFilter sphere = outside_only;
-    sphere.lens = Lens{.shape = Lens::Shape::sphere, .center = {hi.x, 0.0, 0.0}, .sphere_radius = 0.3 * extent.x,
+    sphere.lens = Lens{.shape = Lens::Shape::sphere,
+                       .center = {hi.x, 0.0, 0.0},
+                       .sphere_radius = 0.3 * extent.x,
                        .radius = levels.back().radius};
     const Extraction s = extract_static(g, sphere);
     hpdsmt::test::expect_good_front(*f, s.triangles, "sphere lens");
-    EXPECT_LT(mean_edge_length(f->mt, s.triangles, [&](const Vec3& p) { return sphere.lens->distance(p) == 0.0; }),
-              0.85 * mean_edge_length(f->mt, s.triangles, far_outside));
+    EXPECT_LT(
+        mean_edge_length(f->mt, s.triangles, [&](const Vec3& p) { return sphere.lens->distance(p) == 0.0; }),
+        0.85 * mean_edge_length(f->mt, s.triangles, far_outside));
   }
 }
 
@@ -267,7 +281,8 @@ TEST(Extract, TriangleBudgetPicksTheClosestUniformFront) {
       // No uniform front is closer (counted by extraction, not by uniform_fronts).
       const auto gap = [&](std::size_t n) { return n > budget ? n - budget : budget - n; };
       for (const UniformFront& other : levels) {
-        EXPECT_LE(gap(u.triangles), gap(extract_static(g, {.uniform_radius = other.radius}).triangles.size()));
+        EXPECT_LE(gap(u.triangles),
+                  gap(extract_static(g, {.uniform_radius = other.radius}).triangles.size()));
       }
       // Levels are close enough (ratio 0.95) for 15% inside the range.
       EXPECT_LE(static_cast<double>(gap(u.triangles)), 0.15 * budget) << f->name << " budget " << budget;
@@ -280,15 +295,17 @@ TEST(Extract, ViewDependentFrontIsFinerNearTheCamera) {
   const MtGraph& g = *f.graph;
   const std::vector<UniformFront> levels = uniform_fronts(g);
   // The finest radius up to distance 2.7 (the whole x > 2 side), the drain's beyond 6.
-  const ExtractionFilter filter{.view = ViewFilter{.camera = {4.0, 0.0, 0.0},
-                                                   .radius_per_distance = levels.back().radius / 2.7}};
+  const ExtractionFilter filter{
+      .view = ViewFilter{.camera = {4.0, 0.0, 0.0}, .radius_per_distance = levels.back().radius / 2.7}};
   const Extraction e = extract_static(g, filter);
   hpdsmt::test::expect_good_front(f, e.triangles, "view");
   const double near = mean_edge_length(f.mt, e.triangles, [](const Vec3& p) { return p.x > 2.0; });
   const double far = mean_edge_length(f.mt, e.triangles, [](const Vec3& p) { return p.x < -2.0; });
   const double root_near = mean_edge_length(f.mt, g.created(0), [](const Vec3& p) { return p.x > 2.0; });
-  const double drain_far = mean_edge_length(f.mt, g.floor(g.drain()), [](const Vec3& p) { return p.x < -2.0; });
-  std::printf("view: mean edge near %.4f (root %.4f), far %.4f (drain %.4f)\n", near, root_near, far, drain_far);
+  const double drain_far =
+      mean_edge_length(f.mt, g.floor(g.drain()), [](const Vec3& p) { return p.x < -2.0; });
+  std::printf("view: mean edge near %.4f (root %.4f), far %.4f (drain %.4f)\n", near, root_near, far,
+              drain_far);
   EXPECT_LT(near, 0.85 * far);
   EXPECT_LT(near, 1.05 * root_near);
   EXPECT_NEAR(far, drain_far, 0.05 * drain_far);
@@ -308,12 +325,15 @@ TEST(Extract, MeanCurvatureFieldRefinesTheCurvedSide) {
   }
   const MtGraph& g = *f.graph;
   const std::vector<UniformFront> levels = uniform_fronts(g);
-  auto radii = std::make_shared<const std::vector<double>>(radii_from_values(
-      values_at_samples(f.mt, f.mesh, h), {.min_radius = levels.back().radius, .max_radius = levels[1].radius}));
+  auto radii = std::make_shared<const std::vector<double>>(
+      radii_from_values(values_at_samples(f.mt, f.mesh, h),
+                        {.min_radius = levels.back().radius, .max_radius = levels[1].radius}));
   const Extraction e = extract_static(g, {.sample_radius = radii});
   hpdsmt::test::expect_good_front(f, e.triangles, "mean curvature");
-  const double outer = mean_edge_length(f.mt, e.triangles, [](const Vec3& p) { return std::hypot(p.x, p.y) > 2.4; });
-  const double inner = mean_edge_length(f.mt, e.triangles, [](const Vec3& p) { return std::hypot(p.x, p.y) < 1.6; });
+  const double outer =
+      mean_edge_length(f.mt, e.triangles, [](const Vec3& p) { return std::hypot(p.x, p.y) > 2.4; });
+  const double inner =
+      mean_edge_length(f.mt, e.triangles, [](const Vec3& p) { return std::hypot(p.x, p.y) < 1.6; });
   EXPECT_LT(outer * 1.3, inner) << "outer " << outer << ", inner " << inner;
 }
 
@@ -326,20 +346,23 @@ TEST(Extract, FieldHelpers) {
   for (Vertex v : f.mesh.vertices()) x.push_back(3.0 * f.mesh.position(v).x - 1.0);
   const std::vector<double> at = values_at_samples(f.mt, f.mesh, x);
   ASSERT_EQ(at.size(), f.mt.samples.size());
-  for (std::size_t s = 0; s < at.size(); ++s) ASSERT_NEAR(at[s], 3.0 * f.mt.samples[s].position.x - 1.0, 1e-9);
+  for (std::size_t s = 0; s < at.size(); ++s)
+    ASSERT_NEAR(at[s], 3.0 * f.mt.samples[s].position.x - 1.0, 1e-9);
   EXPECT_THROW((void)values_at_samples(f.mt, f.mesh, {1.0, 2.0}), InvalidArgument);
   // Mapping: largest value -> min radius, smallest -> max radius, linear in between, clamped.
-  const std::vector<double> r = radii_from_values({0.0, 1.0, 2.0, 100.0}, {.min_radius = 1.0, .max_radius = 3.0});
+  const std::vector<double> r =
+      radii_from_values({0.0, 1.0, 2.0, 100.0}, {.min_radius = 1.0, .max_radius = 3.0});
   EXPECT_DOUBLE_EQ(r[0], 3.0);
   EXPECT_DOUBLE_EQ(r[3], 1.0);
   EXPECT_NEAR(r[1], 3.0 - 2.0 / 100.0, 1e-12);
-  const std::vector<double> q =
-      radii_from_values({0.0, 1.0, 2.0, 3.0, 100.0}, {.min_radius = 1.0, .max_radius = 3.0, .clamp_quantile = 0.25});
+  const std::vector<double> q = radii_from_values(
+      {0.0, 1.0, 2.0, 3.0, 100.0}, {.min_radius = 1.0, .max_radius = 3.0, .clamp_quantile = 0.25});
   EXPECT_DOUBLE_EQ(q[0], 3.0);  // clamped to the 25% quantile (1.0)
   EXPECT_DOUBLE_EQ(q[2], 2.0);
   EXPECT_DOUBLE_EQ(q[4], 1.0);  // clamped to the 75% quantile (3.0)
   EXPECT_THROW((void)radii_from_values({1.0}, {.min_radius = 2.0, .max_radius = 1.0}), InvalidArgument);
-  EXPECT_THROW((void)radii_from_values({std::nan("")}, {.min_radius = 1.0, .max_radius = 2.0}), InvalidArgument);
+  EXPECT_THROW((void)radii_from_values({std::nan("")}, {.min_radius = 1.0, .max_radius = 2.0}),
+               InvalidArgument);
 }
 
 TEST(Extract, BadFiltersAreRefused) {
@@ -360,4 +383,45 @@ TEST(Extract, BadFiltersAreRefused) {
   MultiTriangulation broken = f.mt;
   broken.arcs.push_back({5, 2, 0, 0});
   EXPECT_THROW(MtGraph{broken}, InvalidArgument);
+}
+
+TEST(Extract, MeasuredHausdorffDistanceIsWithinTheReportedBound) {
+  // Proposition 6 on uniform fronts of both shapes: the sampled two-sided distance to the
+  // input never exceeds the bound read from the MT (Hausdorff samples kept few: fast).
+  for (const MtFixture* f : fixtures()) {
+    const MtGraph& g = *f->graph;
+    const TriangleSoup input = f->mesh.to_soup();
+    const std::vector<UniformFront> levels = uniform_fronts(g);
+    for (std::size_t w = levels.size() - 1; w > 0; w -= std::max<std::size_t>(1, levels.size() / 6)) {
+      const Extraction e = extract_static(g, {.uniform_radius = levels[w].radius});
+      const double bound = front_hausdorff_bound(g, e.applied);
+      ASSERT_TRUE(std::isfinite(bound)) << f->name << " level " << w;
+      const HausdorffResult h =
+          hausdorff_distance(front_mesh(f->mt, e.triangles).mesh, input, {.min_samples = 20000});
+      EXPECT_LE(h.max, bound) << f->name << " level " << w;
+      if (w < levels.size() / 6 + 1) break;
+    }
+  }
+}
+
+TEST(Extract, GridQueryListsEveryNodeInTheBox) {
+  const MtFixture& f = hpdsmt::test::torus_mt();
+  const MtGraph& g = *f.graph;
+  Random rng(3);
+  for (int i = 0; i < 200; ++i) {
+    Vec3 a{rng.uniform() * 7 - 3.5, rng.uniform() * 7 - 3.5, rng.uniform() * 2 - 1};
+    Vec3 b = a + Vec3{rng.uniform() * 2, rng.uniform() * 2, rng.uniform()};
+    if (i % 10 == 0) b = a + Vec3{9, 9, 9};  // reaching past the grid
+    std::vector<std::uint32_t> listed;
+    g.nodes_near_box(a, b, listed);
+    const std::set<std::uint32_t> got(listed.begin(), listed.end());
+    EXPECT_EQ(got.size(), listed.size()) << "a node listed twice";
+    for (std::uint32_t j = 1; j < g.drain(); ++j) {
+      const Vec3& p = g.position(j);
+      const bool inside = p.x >= a.x && p.x <= b.x && p.y >= a.y && p.y <= b.y && p.z >= a.z && p.z <= b.z;
+      if (inside) {
+        ASSERT_TRUE(got.count(j)) << "node " << j << " missing from query " << i;
+      }
+    }
+  }
 }

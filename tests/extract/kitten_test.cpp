@@ -66,7 +66,8 @@ TEST(ExtractKitten, UniformFrontsAndAMovingLens) {
     for (std::uint32_t t : u.removed) ASSERT_EQ(rebuilt.erase(t), 1u);
     for (std::uint32_t t : u.added) ASSERT_TRUE(rebuilt.insert(t).second);
     ASSERT_EQ(std::vector<std::uint32_t>(rebuilt.begin(), rebuilt.end()), after);
-    if (step % 10 == 0) hpdsmt::test::expect_good_front(f, dyn.triangles(), "lens step " + std::to_string(step));
+    if (step % 10 == 0)
+      hpdsmt::test::expect_good_front(f, dyn.triangles(), "lens step " + std::to_string(step));
   }
   EXPECT_GT(changed, 0u);  // the lens did move the front
 }

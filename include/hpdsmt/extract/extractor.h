@@ -27,11 +27,11 @@ struct StaticExtractionOptions {
 };
 
 struct Extraction {
-  std::vector<std::uint8_t> applied;       ///< per node: 1 when applied
-  std::vector<std::uint32_t> triangles;    ///< the front's triangles, in arc order
-  std::size_t applied_nodes = 0;           ///< root included
-  std::size_t needed_nodes = 0;            ///< nodes the filter needs
-  std::size_t node_steps = 0;              ///< nodes applied or un-applied by the walk
+  std::vector<std::uint8_t> applied;     ///< per node: 1 when applied
+  std::vector<std::uint32_t> triangles;  ///< the front's triangles, in arc order
+  std::size_t applied_nodes = 0;         ///< root included
+  std::size_t needed_nodes = 0;          ///< nodes the filter needs
+  std::size_t node_steps = 0;            ///< nodes applied or un-applied by the walk
 };
 
 /// Throws InvalidArgument for an invalid filter (validate_filter).

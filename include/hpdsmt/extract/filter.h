@@ -32,10 +32,10 @@ namespace hpdsmt {
 struct Lens {
   enum class Shape { box, sphere };
   Shape shape = Shape::box;
-  Vec3 box_min{}, box_max{};     ///< box corners (shape == box)
-  Vec3 center{};                 ///< sphere centre (shape == sphere)
-  double sphere_radius = 0.0;    ///< sphere radius (shape == sphere)
-  double radius = 0.0;           ///< resolution inside: samples with radius >= this stay
+  Vec3 box_min{}, box_max{};   ///< box corners (shape == box)
+  Vec3 center{};               ///< sphere centre (shape == sphere)
+  double sphere_radius = 0.0;  ///< sphere radius (shape == sphere)
+  double radius = 0.0;         ///< resolution inside: samples with radius >= this stay
 
   /// Euclidean distance from p to the region (0 inside).
   [[nodiscard]] double distance(const Vec3& p) const;
@@ -68,10 +68,12 @@ struct ExtractionFilter {
 inline constexpr double radius_tolerance = 1e-9;
 
 /// The smallest radius the filter demands at node j's sample (infinity: none).
-[[nodiscard]] double demanded_radius(const ExtractionFilter& filter, const MtGraph& graph, std::uint32_t node);
+[[nodiscard]] double demanded_radius(const ExtractionFilter& filter, const MtGraph& graph,
+                                     std::uint32_t node);
 
 /// Whether node j (not the root or the drain) must stay un-applied.
-[[nodiscard]] inline bool is_needed(const ExtractionFilter& filter, const MtGraph& graph, std::uint32_t node) {
+[[nodiscard]] inline bool is_needed(const ExtractionFilter& filter, const MtGraph& graph,
+                                    std::uint32_t node) {
   return graph.radius(node) >= demanded_radius(filter, graph, node) * (1.0 - radius_tolerance);
 }
 

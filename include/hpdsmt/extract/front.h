@@ -59,7 +59,9 @@ class MtGraph {
   /// Radius of each level, index = level (entry 0 unused, 0.0): the samples' radius, or for a
   /// level that added no sample the geometric progression through the other levels.
   [[nodiscard]] const std::vector<double>& level_radii() const { return level_radii_; }
-  [[nodiscard]] std::uint32_t finest_level() const { return static_cast<std::uint32_t>(level_radii_.size() - 1); }
+  [[nodiscard]] std::uint32_t finest_level() const {
+    return static_cast<std::uint32_t>(level_radii_.size() - 1);
+  }
 
   /// Appends the non-root, non-drain nodes whose sample lies in the box [lo, hi] (a superset:
   /// every node of the grid cells the box meets), ascending within each cell.
@@ -81,7 +83,7 @@ class MtGraph {
   double max_node_radius_ = 0.0;
   std::vector<double> level_radii_;
   // Uniform grid over the node samples.
-  Vec3 grid_lo_;
+  Vec3 grid_lo_, grid_hi_;
   double grid_cell_ = 1.0;
   std::array<std::uint32_t, 3> grid_dims_{1, 1, 1};
   std::vector<std::uint32_t> cell_first_, cell_nodes_;
@@ -93,7 +95,8 @@ class MtGraph {
 
 /// The triangles of the front (creator applied, destroyer not), read from the arcs leaving
 /// the applied set, in arc order (deterministic). `applied` must be a valid front.
-[[nodiscard]] std::vector<std::uint32_t> front_triangles(const MtGraph& graph, std::span<const std::uint8_t> applied);
+[[nodiscard]] std::vector<std::uint32_t> front_triangles(const MtGraph& graph,
+                                                         std::span<const std::uint8_t> applied);
 
 /// Proposition 6's bound on H(S, |front|) read from the nodes' `hausdorff_bound`: with m the
 /// largest applied node, every sample of the graded prefix ending with the sample of node m+1

@@ -34,7 +34,8 @@ struct FieldMapping {
 /// Linear map of values to radii: the (clamped) smallest value -> max_radius, the largest ->
 /// min_radius; a constant field maps to max_radius. Throws InvalidArgument unless
 /// 0 < min_radius <= max_radius, 0 <= clamp_quantile < 0.5, and every value is finite.
-[[nodiscard]] std::vector<double> radii_from_values(const std::vector<double>& values, const FieldMapping& mapping);
+[[nodiscard]] std::vector<double> radii_from_values(const std::vector<double>& values,
+                                                    const FieldMapping& mapping);
 
 /// Reads whitespace-separated numbers ('#' starts a comment). Throws IoError naming the file,
 /// the line and the token that is not a finite number.
