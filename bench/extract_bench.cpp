@@ -99,7 +99,8 @@ void static_lens(benchmark::State& state) {
   state.counters["triangles"] = static_cast<double>(triangles);
 }
 
-// One update per iteration: the lens moves by 1/200 of its path (a fraction of its size).
+// One update per iteration: the lens moves by 1/steps of its path (steps = the argument; 200
+// is a fraction of the lens size, 5 jumps by more than its size).
 void dynamic_lens_step(benchmark::State& state) {
   const Model& m = model();
   if (!m.error.empty()) {
@@ -111,7 +112,9 @@ void dynamic_lens_step(benchmark::State& state) {
   int step = 0;
   for (auto _ : state) {
     ++step;
-    const double s = (step % 400 < 200 ? step % 200 : 200 - step % 200) / 200.0;  // back and forth
+    const int steps = static_cast<int>(state.range(0));
+    const double s =
+        (step % (2 * steps) < steps ? step % steps : steps - step % steps) / double(steps);  // back and forth
     const auto& u = dyn.update(lens_filter(m, s));
     changed += u.added.size() + u.removed.size();
     tested += u.nodes_tested;
@@ -127,5 +130,5 @@ void dynamic_lens_step(benchmark::State& state) {
 
 BENCHMARK(static_full_resolution)->Unit(benchmark::kMillisecond);
 BENCHMARK(static_lens)->Unit(benchmark::kMillisecond);
-BENCHMARK(dynamic_lens_step)->Unit(benchmark::kMicrosecond);
+BENCHMARK(dynamic_lens_step)->Arg(200)->Arg(20)->Arg(5)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

@@ -106,7 +106,10 @@ UniformFront uniform_front_for_budget(const MtGraph& graph, std::size_t triangle
     const auto gap = [&](const UniformFront& u) {
       return u.triangles > triangles ? u.triangles - triangles : triangles - u.triangles;
     };
-    if (gap(f) <= gap(best)) best = f;  // coarse to fine: ties go to the finer
+    // Coarse to fine. Equal counts mean the same front (fronts of finer levels contain those
+    // of coarser ones), reported with its coarsest level; an equal gap to a different count
+    // goes to the finer front.
+    if (gap(f) < gap(best) || (gap(f) == gap(best) && f.triangles != best.triangles)) best = f;
   }
   return best;
 }

@@ -284,6 +284,10 @@ TEST(Extract, TriangleBudgetPicksTheClosestUniformFront) {
         EXPECT_LE(gap(u.triangles),
                   gap(extract_static(g, {.uniform_radius = other.radius}).triangles.size()));
       }
+      // Reported with the coarsest level that gives this front.
+      if (u.level > 0) {
+        EXPECT_LT(levels[u.level - 1].triangles, u.triangles);
+      }
       // Levels are close enough (ratio 0.95) for 15% inside the range.
       EXPECT_LE(static_cast<double>(gap(u.triangles)), 0.15 * budget) << f->name << " budget " << budget;
     }

@@ -93,7 +93,8 @@ struct UniformFront {
 /// One entry per level W = 0 (drain) .. finest, coarse to fine.
 [[nodiscard]] std::vector<UniformFront> uniform_fronts(const MtGraph& graph);
 
-/// The uniform front whose triangle count is closest to `triangles` (ties: the finer one).
+/// The uniform front whose triangle count is closest to `triangles` (ties: the finer one), with
+/// the coarsest level that gives it.
 [[nodiscard]] UniformFront uniform_front_for_budget(const MtGraph& graph, std::size_t triangles);
 
 }  // namespace hpdsmt
