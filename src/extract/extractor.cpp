@@ -210,11 +210,6 @@ void DynamicExtractor::update_triangles() {
     for (std::uint32_t t : graph_->created(j)) refresh(t);
     for (std::uint32_t t : graph_->floor(j)) refresh(t);
   }
-  // A triangle added then removed within one update cannot occur (each is refreshed against
-  // the final states), but the order of the lists follows the flips: sort for determinism
-  // independent of that order.
-  std::sort(last_.added.begin(), last_.added.end());
-  std::sort(last_.removed.begin(), last_.removed.end());
 }
 
 }  // namespace hpdsmt

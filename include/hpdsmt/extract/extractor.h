@@ -46,8 +46,10 @@ struct Extraction {
 class DynamicExtractor {
  public:
   struct Update {
-    std::vector<std::uint32_t> added;    ///< triangles in the new front and not in the old
-    std::vector<std::uint32_t> removed;  ///< triangles in the old front and not in the new
+    /// Triangles in the new front and not in the old, and the reverse; each listed once, in
+    /// the order of the node flips (deterministic, not sorted).
+    std::vector<std::uint32_t> added;
+    std::vector<std::uint32_t> removed;
     std::size_t nodes_tested = 0;        ///< nodes whose needed state was evaluated
     std::size_t nodes_applied = 0;       ///< coarsening steps
     std::size_t nodes_unapplied = 0;     ///< refinement steps
