@@ -50,10 +50,10 @@ class DynamicExtractor {
     /// the order of the node flips (deterministic, not sorted).
     std::vector<std::uint32_t> added;
     std::vector<std::uint32_t> removed;
-    std::size_t nodes_tested = 0;        ///< nodes whose needed state was evaluated
-    std::size_t nodes_applied = 0;       ///< coarsening steps
-    std::size_t nodes_unapplied = 0;     ///< refinement steps
-    bool full_scan = false;              ///< every node was tested (not only a lens move)
+    std::size_t nodes_tested = 0;     ///< nodes whose needed state was evaluated
+    std::size_t nodes_applied = 0;    ///< coarsening steps
+    std::size_t nodes_unapplied = 0;  ///< refinement steps
+    bool full_scan = false;           ///< every node was tested (not only a lens move)
   };
 
   /// Starts at the front of `filter` (a full static extraction). The graph must outlive the
