@@ -105,6 +105,12 @@ std::map<std::string, double>& hpdsmt_seconds() {
   return seconds;
 }
 
+/// Child CPU time (user + system, all threads) of the last hpdsmt run per mesh.
+std::map<std::string, double>& hpdsmt_cpu() {
+  static std::map<std::string, double> seconds;
+  return seconds;
+}
+
 // -- memory -------------------------------------------------------------------------------
 
 double status_mb(const char* field) {
@@ -167,6 +173,12 @@ TriangleMesh load_case(const MeshCase& c) {
   TriangleMesh mesh = load_closed_surface(data_dir() / c.file).mesh;
   for (int i = 0; i < c.midpoint_steps; ++i) mesh = TriangleMesh::from_soup(midpoint_subdivide(mesh.to_soup()));
   return mesh;
+}
+
+std::string fixed(double v, int digits = 2) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
 }
 
 double surface_area(const TriangleMesh& mesh) {
@@ -336,10 +348,26 @@ void hpdsmt_child(const MeshCase& c, Reporter& out) {
   out.set("rss_start_mb", status_mb("VmRSS"));
   const double cpu0 = cpu_seconds();
   const auto t0 = Clock::now();
-  const SamplingResult sampling = sample_hierarchy(mesh, sampling_options);
+  SamplingResult sampling;
+  try {
+    sampling = sample_hierarchy(mesh, sampling_options);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string(e.what()) + " [sample_hierarchy, after " + fixed(seconds_since(t0)) +
+                             " s, peak RSS " + fixed(status_mb("VmHWM")) + " MB]");
+  }
   const double t_sampling = seconds_since(t0);
   const auto t1 = Clock::now();
-  const BuildResult built = build_mt(mesh, sampling, build_options);
+  BuildResult built;
+  try {
+    built = build_mt(mesh, sampling, build_options);
+  } catch (const std::exception& e) {
+    // Say how far it got: the result line is all that is left of a refused case.
+    throw std::runtime_error(std::string(e.what()) + " [build_mt, after sampling " + fixed(t_sampling) + " s (" +
+                             std::to_string(sampling.samples.size()) + " samples, " +
+                             std::to_string(sampling.levels.size()) + " levels, r_h " +
+                             fixed(sampling.finest_radius, 6) + ") and " + fixed(seconds_since(t1)) +
+                             " s in build_mt, peak RSS " + fixed(status_mb("VmHWM")) + " MB]");
+  }
   const double t_build = seconds_since(t1);
   const double total = seconds_since(t0);
   const double cpu = cpu_seconds() - cpu0;
@@ -398,6 +426,7 @@ void BM_Hpdsmt(benchmark::State& state, MeshCase c) {
   }
   drain_sizes()[c.name] = static_cast<std::size_t>(last.values["drain_triangles"]);
   hpdsmt_seconds()[c.name] = total / static_cast<double>(state.iterations());
+  hpdsmt_cpu()[c.name] = last.values["cpu_s"];
 }
 
 // -- CGAL edge collapse -------------------------------------------------------------------
@@ -468,7 +497,7 @@ void ems_child(const MeshCase& c, std::size_t target_faces, Reporter& out) {
 const char* const kEmsCounters[] = {"input_triangles",  "target_triangles",  "output_triangles", "collapsed_edges",
                                     "cpu_s",            "peak_rss_mb",       "rss_start_mb",     "peak_delta_mb",
                                     "peak_reset",       "out_min_angle_deg", "out_max_aspect",   "out_share_below_30",
-                                    "out_bound_violations", "hpdsmt_over_ems"};
+                                    "out_bound_violations", "hpdsmt_over_ems", "hpdsmt_over_ems_cpu"};
 
 /// fixed_target 0: down to the drain size of BM_Hpdsmt on the same mesh (the issue's
 /// comparison); otherwise down to that many triangles (a reference that does not depend on
@@ -476,15 +505,17 @@ const char* const kEmsCounters[] = {"input_triangles",  "target_triangles",  "ou
 void BM_CgalEms(benchmark::State& state, MeshCase c, std::size_t fixed_target) {
   if (!data_present(state, c)) return;
   const auto it = drain_sizes().find(c.name);
-  if (it == drain_sizes().end()) {
+  const bool have_hpdsmt = it != drain_sizes().end();
+  if (!have_hpdsmt && fixed_target == 0) {
     state.SkipWithError((std::string("no drain size: BM_Hpdsmt/") + c.name +
-                         " must succeed earlier in the same run (it gives the target face count and the ratio)")
+                         " must succeed earlier in the same run (it gives the target face count)")
                             .c_str());
     return;
   }
   const std::size_t target = fixed_target != 0 ? fixed_target : it->second;
   ChildReport last;
   double total = 0.0;
+  double total_cpu = 0.0;
   for (auto _ : state) {
     last = run_in_child([&c, target](Reporter& out) { ems_child(c, target, out); });
     if (!last.error.empty()) {
@@ -493,10 +524,13 @@ void BM_CgalEms(benchmark::State& state, MeshCase c, std::size_t fixed_target) {
     }
     state.SetIterationTime(last.values["seconds"]);
     total += last.values["seconds"];
+    total_cpu += last.values["cpu_s"];
   }
   const double mean = total / static_cast<double>(state.iterations());
+  last.values["cpu_s"] = total_cpu / static_cast<double>(state.iterations());  // mean, like the time
+  if (have_hpdsmt) last.values["hpdsmt_over_ems_cpu"] = hpdsmt_cpu()[c.name] / last.values["cpu_s"];
   last.values["peak_delta_mb"] = last.values["peak_rss_mb"] - last.values["rss_start_mb"];
-  last.values["hpdsmt_over_ems"] = hpdsmt_seconds()[c.name] / mean;
+  if (have_hpdsmt) last.values["hpdsmt_over_ems"] = hpdsmt_seconds()[c.name] / mean;  // else no ratio
   for (const char* key : kEmsCounters) {
     if (last.values.count(key) != 0) state.counters[key] = last.values[key];
   }

@@ -147,20 +147,32 @@ w("")
 w("## CGAL edge collapse, same input, same run")
 w("")
 w("| mesh | target | output tris | collapses | time (wall, mean) | cpu_s | peak RSS (+delta) | min angle "
-  "| max aspect | < 30° | bound violations (c = 0.95) | hpdsmt / EMS |")
+  "| max aspect | < 30° | bound violations (c = 0.95) | hpdsmt / EMS: wall / CPU |")
 w("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
 for m in meshes:
-    for suffix, label in (("_to_drain", "drain"), ("_to_400", "400")):
+    for suffix, label in (("_to_drain", "drain"), ("_to_400", "fixed")):
         b = rows.get(("BM_CgalEms", m + suffix))
         if b is None:
             continue
         if failed(b):
             w(f"| {m} | {label} | {b.get('error_message', 'failed')} | | | | | | | | | |")
             continue
-        w(f"| {m} | {label} = {tri(b['target_triangles'])} | {tri(b['output_triangles'])} | "
+        if "hpdsmt_over_ems" not in b:
+            ratio = "n/a (hpdsmt failed)"
+        elif b["collapsed_edges"] == 0:
+            ratio = (f"n/a ({num(b['hpdsmt_over_ems'], 0)}x / {num(b['hpdsmt_over_ems_cpu'], 0)}x, but the drain is "
+                     "not smaller than the input: nothing to collapse)")
+        else:
+            ratio = f"**{num(b['hpdsmt_over_ems'], 1)}x** / {num(b['hpdsmt_over_ems_cpu'], 1)}x"
+        w(f"| {m} | {label} ({tri(b['target_triangles'])}) | {tri(b['output_triangles'])} | "
           f"{tri(b['collapsed_edges'])} | {num(b['real_time'], 1)} ms | {num(b['cpu_s'], 3)} | {mb(b)} | "
           f"{num(b['out_min_angle_deg'])}° | {num(b['out_max_aspect'])} | {num(100 * b['out_share_below_30'])} % | "
-          f"{tri(b['out_bound_violations'])} | **{num(b['hpdsmt_over_ems'], 1)}x** |")
+          f"{tri(b['out_bound_violations'])} | {ratio} |")
+w("")
+w("Ratios: hpdsmt's total wall time over EMS's mean wall time, then the same with CPU time (hpdsmt runs on "
+  "both cores through TBB, EMS on one; under load the CPU ratio is the steadier one). Bound violations: "
+  "triangles beyond the angle or aspect-ratio bounds of Proposition 4 for c = 0.95, which every hpdsmt "
+  "front keeps.")
 w("")
 w("Goal of issue 4 for bunny00: hpdsmt <= 20x the EMS time now, <= 5x as the optimization target.")
 w("")
