@@ -89,7 +89,7 @@ w(f"- Load average (1, 5, 15 min) before the run: {os.environ['MT_LOAD_BEFORE']}
   f"{os.environ['MT_LOAD_AFTER']}. Other jobs share these 2 cores, so wall times can be inflated; "
   "`cpu_s` (the child's user + system time) is given beside them.")
 w(f"- Finest-sample cap `--mt_max_finest_samples` = {ctx.get('mt_max_finest_samples')}, per-case timeout "
-  f"{ctx.get('mt_timeout_s')} s, data folder `{ctx.get('data_dir')}`.")
+  f"{float(ctx.get('mt_timeout_s', 'nan')):g} s, data folder `{ctx.get('data_dir')}`.")
 w("")
 w("## Method")
 w("")
@@ -140,7 +140,8 @@ for m in meshes:
         continue
     w(f"| {m} | {tri(b['removed'])} / {tri(b['samples'])} | {tri(b['dense_triangles'])} | "
       f"{tri(b['root_triangles'])} | {tri(b['mt_nodes'])} | {tri(b['mt_triangles'])} | "
-      f"{tri(b.get('default_expected_finest_samples', 0))} | {num(b['drain_min_angle_deg'])}° | "
+      f"{tri(b['default_expected_finest_samples']) if 'default_expected_finest_samples' in b else '– (no cap)'} | "
+      f"{num(b['drain_min_angle_deg'])}° | "
       f"{num(b['drain_max_aspect'])} | {num(100 * b['drain_share_below_30'])} % | "
       f"{tri(b['drain_bound_violations'])} |")
 w("")
