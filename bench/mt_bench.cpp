@@ -17,17 +17,18 @@
 // (e.g. TopologyError, the sample budget) is reported as "refused: <message>", a child killed
 // by a signal (e.g. out of memory) as "crashed", one over --mt_timeout as "timed out".
 //
-// The EMS case needs the drain size of the hpdsmt case of the same mesh, so it must run after
-// it in the same process (registration order; do not filter out BM_Hpdsmt).
+// Two EMS cases per mesh: to_drain (the comparison) needs the drain size of the
+// hpdsmt case of the same mesh, so it must run after it in the same process (registration
+// order; do not filter out BM_Hpdsmt); to_400 goes down to 400 triangles, the size of the
+// seed's coarsest meshes, and runs without it (no ratio then).
 //
-// Extra flags (before the Google Benchmark ones):
-//   --mt_max_finest_samples=N  cap on the finest level (default 200000, 0: no cap; bench/sampling_bench.cpp
-//       benchmarks igea at the same 200k): where the
-//       default finest radius (smallest lfs at the vertices, §6.2) would give more than about
-//       N finest samples (expected_sample_count), the finest radius is set to give about N
-//       (counter capped = 1). The default-radius check is untimed; a capped run then gets an
-//       explicit radius, so sample_hierarchy skips its own lfs estimate (lfs_s = 0), exactly
-//       as `hpdsmt build --finest-radius R` would.
+// Extra flags (anywhere on the command line; removed before Google Benchmark parses the rest):
+//   --mt_max_finest_samples=N  cap on the finest level (default 200000, as bench/sampling_bench.cpp
+//       uses for igea; 0: no cap). Where the default finest radius (smallest lfs at the
+//       vertices, §6.2) would give more than about N finest samples (expected_sample_count),
+//       the finest radius is set to give about N (counter capped = 1). The default-radius
+//       check is untimed; a capped run then gets an explicit radius, so sample_hierarchy skips
+//       its own lfs estimate (lfs_s = 0), exactly as `hpdsmt build --finest-radius R` would.
 //   --mt_timeout=S  wall-clock limit per child in seconds (default 1800).
 #include <benchmark/benchmark.h>
 
@@ -141,7 +142,9 @@ double cpu_seconds() {
 }
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 // -- input --------------------------------------------------------------------------------
 
@@ -171,7 +174,9 @@ TriangleSoup midpoint_subdivide(const TriangleSoup& in) {
 /// Throws (IoError, TopologyError) like load_closed_surface.
 TriangleMesh load_case(const MeshCase& c) {
   TriangleMesh mesh = load_closed_surface(data_dir() / c.file).mesh;
-  for (int i = 0; i < c.midpoint_steps; ++i) mesh = TriangleMesh::from_soup(midpoint_subdivide(mesh.to_soup()));
+  for (int i = 0; i < c.midpoint_steps; ++i) {
+    mesh = TriangleMesh::from_soup(midpoint_subdivide(mesh.to_soup()));
+  }
   return mesh;
 }
 
@@ -338,7 +343,8 @@ void hpdsmt_child(const MeshCase& c, Reporter& out) {
     out.set("default_expected_finest_samples", expected);
     if (expected > static_cast<double>(g_max_finest_samples)) {
       // expected_sample_count is proportional to 1 / r^2.
-      sampling_options.finest_radius = lfs_min * std::sqrt(expected / static_cast<double>(g_max_finest_samples));
+      sampling_options.finest_radius =
+          lfs_min * std::sqrt(expected / static_cast<double>(g_max_finest_samples));
       out.set("capped", 1.0);
     } else {
       out.set("capped", 0.0);
@@ -461,8 +467,9 @@ void ems_child(const MeshCase& c, std::size_t target_faces, Reporter& out) {
   SMS::Count_stop_predicate<CgalMesh> stop(3 * target_faces / 2 + 1);
   const double cpu0 = cpu_seconds();
   const auto t0 = Clock::now();
-  const int collapsed = SMS::edge_collapse(
-      sm, stop, CGAL::parameters::get_cost(SMS::Edge_length_cost<CgalMesh>()).get_placement(SMS::Midpoint_placement<CgalMesh>()));
+  const int collapsed = SMS::edge_collapse(sm, stop,
+                                           CGAL::parameters::get_cost(SMS::Edge_length_cost<CgalMesh>())
+                                               .get_placement(SMS::Midpoint_placement<CgalMesh>()));
   const double seconds = seconds_since(t0);
   const double cpu = cpu_seconds() - cpu0;
   const double peak = status_mb("VmHWM");
