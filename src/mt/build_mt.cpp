@@ -409,8 +409,9 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     // V_w to p_w, refine M_w by sqrt3, regrow, up to n_r times.
     std::vector<std::uint32_t> moved = clusters.remove(w);
     Verdict verdict = judge(w, star_c, hole, moved, added);
-    for (int round = 0; verdict != Verdict::accepted && round < options.refinement_levels &&
-                        moved.size() <= options.refinement_max_cluster;
+    // A topological refusal (cond_2, or a pillow) is not a resolution problem: not refined.
+    for (int round = 0; (verdict == Verdict::shape || verdict == Verdict::not_disk) &&
+                        round < options.refinement_levels && moved.size() <= options.refinement_max_cluster;
          ++round) {
       clusters.restore(w, moved);
       stats.refined_faces += clusters.refine(w);
