@@ -71,6 +71,42 @@ class Combination {
   std::vector<std::vector<std::uint32_t>> incident_;
 };
 
+// The soup with its triangles in Morton order of their centroids. sqrt3 appends the new
+// vertices in face order, so M_d's vertices and faces then sit near their neighbours in
+// memory (the clustering walks them cell by cell); the samples keep their indices.
+TriangleSoup spatially_sorted(const TriangleSoup& soup) {
+  Vec3 lo = soup.points.front(), hi = lo;
+  for (const Vec3& p : soup.points) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  }
+  const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-300});
+  const auto spread = [](std::uint64_t v) {  // 21 bits -> every third of 63
+    v &= 0x1fffffULL;
+    v = (v | v << 32U) & 0x1f00000000ffffULL;
+    v = (v | v << 16U) & 0x1f0000ff0000ffULL;
+    v = (v | v << 8U) & 0x100f00f00f00f00fULL;
+    v = (v | v << 4U) & 0x10c30c30c30c30c3ULL;
+    v = (v | v << 2U) & 0x1249249249249249ULL;
+    return v;
+  };
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(soup.triangles.size());
+  for (std::uint32_t i = 0; i < soup.triangles.size(); ++i) {
+    const Triangle& t = soup.triangles[i];
+    const Vec3 c = (soup.points[t[0]] + soup.points[t[1]] + soup.points[t[2]]) / 3.0;
+    const auto q = [&](double x, double l) {
+      return static_cast<std::uint64_t>(std::clamp((x - l) / extent, 0.0, 1.0) * 2097151.0);
+    };
+    keys[i] = {spread(q(c.x, lo.x)) | spread(q(c.y, lo.y)) << 1U | spread(q(c.z, lo.z)) << 2U, i};
+  }
+  std::sort(keys.begin(), keys.end());
+  TriangleSoup out;
+  out.points = soup.points;
+  out.triangles.reserve(soup.triangles.size());
+  for (const auto& k : keys) out.triangles.push_back(soup.triangles[k.second]);
+  return out;
+}
+
 // The discrete LRVD on the dense mesh M_d (§6.4.1): each dense vertex carries the index of
 // its proxy. The clustering owns M_d, since cluster refinement subdivides it locally.
 class Clustering {
@@ -306,7 +342,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   // M_d: two sqrt3 steps of T_0; the first n vertices are the samples (§6.4.2).
   t0 = Clock::now();
   report_progress(options.progress, "dense mesh", 0.0);
-  TriangleMesh dense = TriangleMesh::from_soup(rdt.triangulation);
+  TriangleMesh dense = TriangleMesh::from_soup(spatially_sorted(rdt.triangulation));
   for (int step = 0; step < options.dense_subdivisions; ++step) (void)sqrt3_subdivide(dense);
   stats.dense_vertices = dense.n_vertices();
   stats.dense_triangles = dense.n_faces();
