@@ -214,6 +214,29 @@ Halfedge TriangleMesh::find_halfedge(Vertex a, Vertex b) const {
   return {};
 }
 
+void TriangleMesh::permute_vertices(const std::vector<std::uint32_t>& new_index) {
+  const std::uint32_t n = n_vertices();
+  if (new_index.size() != n) {
+    throw InvalidArgument("permute_vertices: " + std::to_string(new_index.size()) + " indices for " +
+                          std::to_string(n) + " vertices");
+  }
+  std::vector<Vec3> points(n);
+  std::vector<Halfedge> vertex_halfedge(n);
+  std::vector<bool> taken(n, false);
+  for (std::uint32_t v = 0; v < n; ++v) {
+    const std::uint32_t w = new_index[v];
+    if (w >= n || taken[w]) throw InvalidArgument("permute_vertices: not a permutation (index " + std::to_string(w) + ")");
+    taken[w] = true;
+    points[w] = points_[v];
+    vertex_halfedge[w] = vertex_halfedge_[v];
+  }
+  for (Vertex& v : to_vertex_) {
+    if (v.is_valid()) v = Vertex(new_index[v.idx]);
+  }
+  points_ = std::move(points);
+  vertex_halfedge_ = std::move(vertex_halfedge);
+}
+
 Vertex TriangleMesh::add_vertex(const Vec3& p) {
   points_.push_back(p);
   vertex_halfedge_.emplace_back();

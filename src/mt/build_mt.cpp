@@ -71,12 +71,10 @@ class Combination {
   std::vector<std::vector<std::uint32_t>> incident_;
 };
 
-// The soup with its triangles in Morton order of their centroids. sqrt3 appends the new
-// vertices in face order, so M_d's vertices and faces then sit near their neighbours in
-// memory (the clustering walks them cell by cell); the samples keep their indices.
-TriangleSoup spatially_sorted(const TriangleSoup& soup) {
-  Vec3 lo = soup.points.front(), hi = lo;
-  for (const Vec3& p : soup.points) {
+// Morton codes (21 bits per axis) of points in their bounding box.
+std::vector<std::uint64_t> morton_codes(const std::vector<Vec3>& points) {
+  Vec3 lo = points.front(), hi = lo;
+  for (const Vec3& p : points) {
     lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
     hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
   }
@@ -90,20 +88,42 @@ TriangleSoup spatially_sorted(const TriangleSoup& soup) {
     v = (v | v << 2U) & 0x1249249249249249ULL;
     return v;
   };
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(soup.triangles.size());
-  for (std::uint32_t i = 0; i < soup.triangles.size(); ++i) {
-    const Triangle& t = soup.triangles[i];
-    const Vec3 c = (soup.points[t[0]] + soup.points[t[1]] + soup.points[t[2]]) / 3.0;
-    const auto q = [&](double x, double l) {
-      return static_cast<std::uint64_t>(std::clamp((x - l) / extent, 0.0, 1.0) * 2097151.0);
-    };
-    keys[i] = {spread(q(c.x, lo.x)) | spread(q(c.y, lo.y)) << 1U | spread(q(c.z, lo.z)) << 2U, i};
+  const auto q = [&](double x, double l) {
+    return static_cast<std::uint64_t>(std::clamp((x - l) / extent, 0.0, 1.0) * 2097151.0);
+  };
+  std::vector<std::uint64_t> codes(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Vec3& c = points[i];
+    codes[i] = spread(q(c.x, lo.x)) | spread(q(c.y, lo.y)) << 1U | spread(q(c.z, lo.z)) << 2U;
   }
-  std::sort(keys.begin(), keys.end());
+  return codes;
+}
+
+// The permutation putting the items in the order of their codes (ties by index):
+// new_index[old] = new.
+std::vector<std::uint32_t> order_by(const std::vector<std::uint64_t>& codes) {
+  std::vector<std::uint32_t> order(codes.size());
+  for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return std::tie(codes[a], a) < std::tie(codes[b], b); });
+  std::vector<std::uint32_t> new_index(codes.size());
+  for (std::uint32_t i = 0; i < order.size(); ++i) new_index[order[i]] = i;
+  return new_index;
+}
+
+// The soup with its triangles in Morton order of their centroids, so that M_d's faces (and
+// the halfedges sqrt3 appends in face order) sit near their neighbours in memory.
+TriangleSoup spatially_sorted(const TriangleSoup& soup) {
+  std::vector<Vec3> centroids;
+  centroids.reserve(soup.triangles.size());
+  for (const Triangle& t : soup.triangles) {
+    centroids.push_back((soup.points[t[0]] + soup.points[t[1]] + soup.points[t[2]]) / 3.0);
+  }
+  const std::vector<std::uint32_t> new_index = order_by(morton_codes(centroids));
   TriangleSoup out;
   out.points = soup.points;
-  out.triangles.reserve(soup.triangles.size());
-  for (const auto& k : keys) out.triangles.push_back(soup.triangles[k.second]);
+  out.triangles.resize(soup.triangles.size());
+  for (std::uint32_t i = 0; i < soup.triangles.size(); ++i) out.triangles[new_index[i]] = soup.triangles[i];
   return out;
 }
 
@@ -111,10 +131,15 @@ TriangleSoup spatially_sorted(const TriangleSoup& soup) {
 // its proxy. The clustering owns M_d, since cluster refinement subdivides it locally.
 class Clustering {
  public:
-  Clustering(TriangleMesh dense, std::uint32_t n_proxies)
-      : dense_(std::move(dense)), label_(dense_.n_vertices(), none), members_(n_proxies) {
+  /// proxy_vertex[p]: the dense vertex of proxy p (sample p).
+  Clustering(TriangleMesh dense, const std::vector<std::uint32_t>& proxy_vertex)
+      : dense_(std::move(dense)), label_(dense_.n_vertices(), none), members_(proxy_vertex.size()) {
     std::vector<Seed> seeds;
-    for (std::uint32_t p = 0; p < n_proxies; ++p) seeds.push_back({0.0, p, p});
+    proxy_position_.reserve(proxy_vertex.size());
+    for (std::uint32_t p = 0; p < proxy_vertex.size(); ++p) {
+      seeds.push_back({0.0, proxy_vertex[p], p});
+      proxy_position_.push_back(dense_.position(Vertex(proxy_vertex[p])));
+    }
     grow(seeds);
   }
 
@@ -141,7 +166,7 @@ class Clustering {
     for (std::uint32_t v : moved) {
       dense_.for_each_outgoing(Vertex(v), [&](Halfedge h) {
         const std::uint32_t l = label_[dense_.to_vertex(h).idx];
-        if (l != none) seeds.push_back({squared_distance(dense_.position(Vertex(l)), dense_.position(Vertex(v))), v, l});
+        if (l != none) seeds.push_back({squared_distance(proxy_position_[l], dense_.position(Vertex(v))), v, l});
       });
     }
     grow(seeds);
@@ -212,7 +237,7 @@ class Clustering {
       label_[s.vertex] = s.proxy;
       best_[s.vertex] = {inf, none};  // reset for the next growth that frees this vertex
       members_[s.proxy].push_back(s.vertex);
-      const Vec3& proxy = dense_.position(Vertex(s.proxy));
+      const Vec3& proxy = proxy_position_[s.proxy];
       dense_.for_each_outgoing(Vertex(s.vertex), [&](Halfedge h) {
         const Vertex u = dense_.to_vertex(h);
         if (label_[u.idx] == none) offer({squared_distance(proxy, dense_.position(u)), u.idx, s.proxy});
@@ -222,6 +247,7 @@ class Clustering {
 
   static constexpr double inf = std::numeric_limits<double>::infinity();
   TriangleMesh dense_;
+  std::vector<Vec3> proxy_position_;
   std::vector<std::uint32_t> label_;
   std::vector<std::vector<std::uint32_t>> members_;
   std::vector<std::uint32_t> face_mark_;
@@ -339,14 +365,19 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   stats.peak_bytes_initial = peak_rss_bytes();
   (void)reset_peak_rss();
 
-  // M_d: two sqrt3 steps of T_0; the first n vertices are the samples (§6.4.2).
+  // M_d: two sqrt3 steps of T_0 (§6.4.2).
   t0 = Clock::now();
   report_progress(options.progress, "dense mesh", 0.0);
   TriangleMesh dense = TriangleMesh::from_soup(spatially_sorted(rdt.triangulation));
   for (int step = 0; step < options.dense_subdivisions; ++step) (void)sqrt3_subdivide(dense);
   stats.dense_vertices = dense.n_vertices();
   stats.dense_triangles = dense.n_faces();
-  Clustering clusters(std::move(dense), n);
+  // Dense vertices in Morton order (the samples too: proxy p is dense vertex proxy_vertex[p]),
+  // so that growing a cluster touches memory near its neighbours.
+  const std::vector<std::uint32_t> new_index = order_by(morton_codes(dense.positions()));
+  dense.permute_vertices(new_index);
+  const std::vector<std::uint32_t> proxy_vertex(new_index.begin(), new_index.begin() + n);
+  Clustering clusters(std::move(dense), proxy_vertex);
   stats.seconds_dense = seconds_since(t0);
   stats.peak_bytes_dense = peak_rss_bytes();
   (void)reset_peak_rss();

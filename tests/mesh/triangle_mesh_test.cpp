@@ -231,3 +231,26 @@ TEST(TriangleMesh, FromSoupRefusesNonManifoldInput) {
     EXPECT_THROW(TriangleMesh::from_soup(s), TopologyError);
   }
 }
+
+TEST(TriangleMesh, PermuteVerticesKeepsTheSurface) {
+  TriangleMesh mesh = TriangleMesh::from_soup(torus(2.0, 0.5, 12, 8));
+  const TriangleSoup before = mesh.to_soup();
+  const std::uint32_t n = mesh.n_vertices();
+  std::vector<std::uint32_t> new_index(n);
+  for (std::uint32_t v = 0; v < n; ++v) new_index[v] = (v * 37U + 11U) % n;  // 37 is prime to 96
+  ASSERT_EQ(std::set<std::uint32_t>(new_index.begin(), new_index.end()).size(), n);
+  mesh.permute_vertices(new_index);
+  EXPECT_EQ(mesh.check_invariants(), "");
+  const TriangleSoup after = mesh.to_soup();
+  ASSERT_EQ(after.triangles.size(), before.triangles.size());
+  for (std::size_t f = 0; f < before.triangles.size(); ++f) {
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_EQ(after.triangles[f][i], new_index[before.triangles[f][i]]);
+      EXPECT_EQ(after.points[after.triangles[f][i]], before.points[before.triangles[f][i]]);
+    }
+  }
+  std::vector<std::uint32_t> twice(n, 0);
+  EXPECT_THROW(mesh.permute_vertices(twice), InvalidArgument);
+  EXPECT_THROW(mesh.permute_vertices({0, 1}), InvalidArgument);
+  EXPECT_EQ(mesh.check_invariants(), "");  // refused calls change nothing
+}

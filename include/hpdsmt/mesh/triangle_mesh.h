@@ -162,6 +162,10 @@ class TriangleMesh {
   [[nodiscard]] bool is_flip_ok(Edge e) const;
   /// Flips interior edge e (requires is_flip_ok). Keeps the face and halfedge indices of e.
   void flip(Edge e);
+  /// Renumbers the vertices: vertex v becomes new_index[v.idx] (a permutation of
+  /// 0..n_vertices()-1; throws InvalidArgument otherwise). Halfedges and faces keep their
+  /// indices. For memory locality, e.g. vertices in spatial order.
+  void permute_vertices(const std::vector<std::uint32_t>& new_index);
   /// Splits face f 1-to-3 at a new vertex placed at p. Returns the new vertex.
   /// Face f is reused for the triangle containing halfedge(f); two faces are appended.
   Vertex split(Face f, const Vec3& p);
