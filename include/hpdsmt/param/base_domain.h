@@ -1,0 +1,85 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Base domains and the dense-to-coarse parametrization of §8 of the paper (after MAPS, Lee et
+// al. 1998): every input vertex and every MT sample is carried, node by node, from the root
+// mesh T_0 down to a front of the MT (by default the drain), ending with a base triangle and
+// barycentric coordinates in it. Each vertex removal flattens the star of the removed sample
+// with the re-scaled polar map k(z) = z^a / |z|^((a-1)h) and relocates the points of the star
+// into the new triangles, which the MT presets (no planar retriangulation is computed).
+// See docs/parametrization.md for the choices and the two failure cases of §8.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "hpdsmt/extract/front.h"
+#include "hpdsmt/mesh/triangle_mesh.h"
+
+namespace hpdsmt {
+
+/// The angles of the star used by the polar map.
+enum class StarAngles {
+  geometric,  ///< the 3D angles at the removed sample, a = 2*pi / (their sum) (default)
+  uniform,    ///< every star triangle counts pi/3, a = 6 / valence (the paper's formula)
+};
+
+struct ParamOptions {
+  /// Exponent of the re-scaled polar map: 1 keeps the 3D distances to the removed sample
+  /// (the paper's default), 0 gives the conformal map z^a of MAPS.
+  double h = 1.0;
+  StarAngles angles = StarAngles::geometric;
+};
+
+/// A point of the base domain: base face `face` (an index into the base mesh's triangles)
+/// with barycentric coordinates (1 - u - v, u, v) of its three corners, in order.
+struct BaseLocation {
+  static constexpr std::uint32_t none = 0xffffffffU;
+  std::uint32_t face = none;
+  double u = 0.0, v = 0.0;
+  [[nodiscard]] bool valid() const { return face != none; }
+};
+
+struct ParamStats {
+  std::size_t nodes_applied = 0;  ///< vertex removals replayed (the front's applied nodes, root excluded)
+  /// Failure case 1 of §8: a new triangle of the preset retriangulation is flipped or
+  /// degenerate in the polar flattening of the star (the two planar domains do not coincide);
+  /// the star was flattened on the unit disk (r = 1) instead.
+  std::size_t unit_disk_flattenings = 0;
+  /// Failure case 2 of §8: a star triangle is flipped by the flattening (its scaled angle at
+  /// the removed sample reaches pi); the star was flattened as a regular polygon (uniform
+  /// angles on the unit disk), where every triangle of the hole is positive.
+  std::size_t flipped_star_flattenings = 0;
+  std::size_t point_moves = 0;       ///< point relocations summed over all removals
+  std::size_t points_outside = 0;    ///< relocations that fell outside every new triangle (then clamped)
+  double worst_outside = 0.0;        ///< the most negative barycentric coordinate clamped (0: none)
+  /// Initial location of the input vertices on |T_0| by closest point.
+  double initial_max_distance = 0.0;   ///< largest input-vertex distance to |T_0|
+  double initial_mean_distance = 0.0;
+  std::size_t initial_back_facing = 0;  ///< closest T_0 triangle faced away from the vertex normal
+  std::size_t initial_back_facing_fixed = 0;  ///< of those, relocated to a front-facing triangle nearby
+  std::size_t unmapped_vertices = 0;  ///< input vertices without a base location (0 unless the MT is broken)
+  std::size_t unmapped_samples = 0;   ///< MT samples used by no root triangle
+  double seconds = 0.0;
+};
+
+struct Parametrization {
+  /// The base mesh: the front's triangles over its samples (extract/front.h); base face f is
+  /// MT triangle base.face_triangle[f].
+  FrontMesh base;
+  std::vector<BaseLocation> vertex_location;  ///< one per input vertex
+  std::vector<BaseLocation> sample_location;  ///< one per MT sample (front samples: a corner)
+  ParamStats stats;
+};
+
+/// Parametrizes `input` (the mesh the MT was built from) over the front given by `applied`
+/// (one flag per node, a valid front: check_front). Throws InvalidArgument for an invalid
+/// front or an MT whose removal floor is not the star of its sample.
+[[nodiscard]] Parametrization parametrize(const MtGraph& graph, const TriangleMesh& input,
+                                          std::span<const std::uint8_t> applied,
+                                          const ParamOptions& options = {});
+
+/// The drain front: every node but the drain applied.
+[[nodiscard]] std::vector<std::uint8_t> drain_front(const MtGraph& graph);
+
+}  // namespace hpdsmt

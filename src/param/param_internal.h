@@ -1,0 +1,201 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Planar helpers and the charts of the base domain shared by the param stage.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "hpdsmt/mesh/exceptions.h"
+#include "hpdsmt/mesh/triangle_mesh.h"
+#include "hpdsmt/param/base_domain.h"
+
+namespace hpdsmt::param_detail {
+
+struct Vec2 {
+  double x = 0.0, y = 0.0;
+};
+inline Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
+inline Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
+inline Vec2 operator*(Vec2 a, double s) { return {a.x * s, a.y * s}; }
+inline double cross2(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
+inline double norm2(Vec2 a) { return std::hypot(a.x, a.y); }
+inline double orient(Vec2 a, Vec2 b, Vec2 c) { return cross2(b - a, c - a); }
+
+/// Barycentric coordinates of q in triangle t (any sign; NaN-free for a non-degenerate t).
+inline std::array<double, 3> barycentric(Vec2 q, const std::array<Vec2, 3>& t) {
+  const double area = orient(t[0], t[1], t[2]);
+  if (area == 0.0) return {-1e300, -1e300, -1e300};
+  const double b1 = orient(t[0], q, t[2]) / area;
+  const double b2 = orient(t[0], t[1], q) / area;
+  return {1.0 - b1 - b2, b1, b2};
+}
+
+/// Negative coordinates set to 0, the rest scaled to sum 1.
+inline std::array<double, 3> clamp_barycentric(std::array<double, 3> b) {
+  double sum = 0.0;
+  for (double& x : b) {
+    x = std::max(x, 0.0);
+    sum += x;
+  }
+  if (sum <= 0.0) return {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0};
+  for (double& x : b) x /= sum;
+  return b;
+}
+
+inline std::array<double, 3> bary_of(const BaseLocation& l) { return {1.0 - l.u - l.v, l.u, l.v}; }
+
+/// The equilateral chart of a single base face (AIP's abstract domain).
+inline const std::array<Vec2, 3>& equilateral() {
+  static const std::array<Vec2, 3> t{Vec2{0.0, 0.0}, Vec2{1.0, 0.0}, Vec2{0.5, std::sqrt(3.0) / 2.0}};
+  return t;
+}
+
+inline Vec2 at(const std::array<Vec2, 3>& corners, const std::array<double, 3>& b) {
+  return corners[0] * b[0] + corners[1] * b[1] + corners[2] * b[2];
+}
+
+/// For every base vertex w, its star laid out in the plane by the polar map with h = 1 (the
+/// 3D distances to w kept, the angles scaled to sum 2 pi), or as a regular polygon on the unit
+/// circle when a scaled angle would reach pi. Each star face keeps its corners in the base
+/// mesh's vertex order, so a base location maps into the chart linearly.
+class BaseCharts {
+ public:
+  explicit BaseCharts(const TriangleSoup& base) : soup_(&base), mesh_(TriangleMesh::from_soup(base)) {
+    for (Face f : mesh_.faces()) {
+      const auto v = mesh_.vertices(f);
+      const Triangle& t = base.triangles[f.idx];
+      const bool same = (v[0].idx == t[0] && v[1].idx == t[1] && v[2].idx == t[2]) ||
+                        (v[0].idx == t[1] && v[1].idx == t[2] && v[2].idx == t[0]) ||
+                        (v[0].idx == t[2] && v[1].idx == t[0] && v[2].idx == t[1]);
+      if (!same) throw InvalidArgument("base charts: the halfedge mesh renumbered the base faces");
+    }
+    star_first_.push_back(0);
+    for (Vertex w : mesh_.vertices()) {
+      std::vector<Halfedge> out = mesh_.outgoing_halfedges(w);
+      const std::size_t n = out.size();
+      const Vec3& c = mesh_.position(w);
+      std::vector<double> theta(n);
+      double total = 0.0;
+      for (std::size_t k = 0; k < n; ++k) {
+        const Vec3 a = mesh_.position(mesh_.to_vertex(out[k])) - c;
+        const Vec3 b = mesh_.position(mesh_.to_vertex(out[(k + 1) % n])) - c;
+        theta[k] = std::atan2(norm(cross(a, b)), dot(a, b));
+        total += theta[k];
+      }
+      bool regular = !(total > 0.0);
+      for (double t : theta) regular = regular || !(t * 2.0 * std::numbers::pi / total < std::numbers::pi * 0.999);
+      std::vector<Vec2> ring(n);
+      double psi = 0.0;
+      for (std::size_t k = 0; k < n; ++k) {
+        const double r = regular ? 1.0 : distance(mesh_.position(mesh_.to_vertex(out[k])), c);
+        ring[k] = {r * std::cos(psi), r * std::sin(psi)};
+        psi += regular ? 2.0 * std::numbers::pi / static_cast<double>(n) : theta[k] * 2.0 * std::numbers::pi / total;
+      }
+      for (std::size_t k = 0; k < n; ++k) {
+        const Face f = mesh_.face(out[k]);
+        const Triangle& t = base.triangles[f.idx];
+        std::array<Vec2, 3> corners;
+        for (int i = 0; i < 3; ++i) {
+          if (t[i] == w.idx) {
+            corners[i] = {0.0, 0.0};
+          } else if (t[i] == mesh_.to_vertex(out[k]).idx) {
+            corners[i] = ring[k];
+          } else {
+            corners[i] = ring[(k + 1) % n];
+          }
+        }
+        star_.push_back({f.idx, corners});
+      }
+      star_first_.push_back(static_cast<std::uint32_t>(star_.size()));
+    }
+  }
+
+  [[nodiscard]] const TriangleMesh& mesh() const { return mesh_; }
+  [[nodiscard]] const TriangleSoup& soup() const { return *soup_; }
+
+  struct StarFace {
+    std::uint32_t face;
+    std::array<Vec2, 3> corners;
+  };
+  [[nodiscard]] std::span<const StarFace> star(std::uint32_t w) const {
+    return {star_.data() + star_first_[w], star_first_[w + 1] - star_first_[w]};
+  }
+  /// Corners of `face` in the chart of w, or nullptr when w is not a vertex of it.
+  [[nodiscard]] const std::array<Vec2, 3>* corners(std::uint32_t w, std::uint32_t face) const {
+    for (const StarFace& s : star(w)) {
+      if (s.face == face) return &s.corners;
+    }
+    return nullptr;
+  }
+  /// Corners of `face` in the chart of w, which must be one of its vertices.
+  [[nodiscard]] const std::array<Vec2, 3>& chart_corners(std::uint32_t w, std::uint32_t face) const {
+    const auto* c = corners(w, face);
+    if (c == nullptr) throw InvalidArgument("base charts: vertex " + std::to_string(w) + " is not a corner of face " + std::to_string(face));
+    return *c;
+  }
+  /// The smallest base vertex common to the given faces, or none.
+  [[nodiscard]] std::uint32_t common_vertex(std::span<const std::uint32_t> faces) const {
+    std::uint32_t best = BaseLocation::none;
+    for (std::uint32_t w : soup_->triangles[faces[0]]) {
+      bool all = true;
+      for (std::uint32_t f : faces) {
+        const Triangle& t = soup_->triangles[f];
+        all = all && (t[0] == w || t[1] == w || t[2] == w);
+      }
+      if (all) best = std::min(best, w);
+    }
+    return best;
+  }
+
+ private:
+  const TriangleSoup* soup_;
+  TriangleMesh mesh_;
+  std::vector<StarFace> star_;
+  std::vector<std::uint32_t> star_first_;
+};
+
+}  // namespace hpdsmt::param_detail
+
+namespace hpdsmt::param_detail {
+
+/// The image of an input triangle in the base domain (see BijectivityReport).
+struct TriangleImage {
+  enum class Kind { one_face, vertex_chart, no_chart, unmapped } kind = Kind::unmapped;
+  std::array<std::uint32_t, 3> faces{};
+  std::uint32_t chart_vertex = BaseLocation::none;  ///< for vertex_chart
+  std::array<Vec2, 3> q{};
+  double reference_area = 0.0;  ///< signed area of the reference face in the same chart
+};
+
+inline TriangleImage image_of(const BaseCharts& charts, std::span<const BaseLocation> loc, const Triangle& t) {
+  TriangleImage im;
+  for (int i = 0; i < 3; ++i) {
+    if (!loc[t[i]].valid()) return im;
+    im.faces[i] = loc[t[i]].face;
+  }
+  if (im.faces[0] == im.faces[1] && im.faces[1] == im.faces[2]) {
+    im.kind = TriangleImage::Kind::one_face;
+    for (int i = 0; i < 3; ++i) im.q[i] = at(equilateral(), bary_of(loc[t[i]]));
+    im.reference_area = 0.5 * orient(equilateral()[0], equilateral()[1], equilateral()[2]);
+    return im;
+  }
+  const std::uint32_t w = charts.common_vertex(im.faces);
+  if (w == BaseLocation::none) {
+    im.kind = TriangleImage::Kind::no_chart;
+    return im;
+  }
+  im.kind = TriangleImage::Kind::vertex_chart;
+  im.chart_vertex = w;
+  for (int i = 0; i < 3; ++i) im.q[i] = at(charts.chart_corners(w, im.faces[i]), bary_of(loc[t[i]]));
+  const auto& ref = charts.chart_corners(w, im.faces[0]);
+  im.reference_area = 0.5 * orient(ref[0], ref[1], ref[2]);
+  return im;
+}
+
+}  // namespace hpdsmt::param_detail

@@ -1,0 +1,226 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The dense-to-coarse parametrization (§8, MAPS-like): every input vertex and sample mapped
+// with valid barycentric coordinates, the map bijective (and the check able to fail), the
+// failure cases counted, the semi-regular remesh of a sphere close to the sphere.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "../extract/extract_test_support.h"
+#include "hpdsmt/extract/extractor.h"
+#include "hpdsmt/io/load_surface.h"
+#include "hpdsmt/mesh/exceptions.h"
+#include "hpdsmt/param/base_domain.h"
+#include "hpdsmt/param/map_check.h"
+#include "hpdsmt/param/map_outputs.h"
+#include "test_paths.h"
+
+using namespace hpdsmt;
+
+namespace {
+
+void expect_valid_locations(const std::vector<BaseLocation>& loc, std::size_t faces, const std::string& what) {
+  std::size_t bad = 0;
+  for (const BaseLocation& l : loc) {
+    const bool ok = l.valid() && l.face < faces && l.u >= -1e-12 && l.v >= -1e-12 && l.u + l.v <= 1.0 + 1e-12 &&
+                    std::isfinite(l.u) && std::isfinite(l.v);
+    bad += ok ? 0 : 1;
+  }
+  EXPECT_EQ(bad, 0u) << what;
+}
+
+void print(const std::string& name, const Parametrization& p, const BijectivityReport& b, const DistortionReport& d) {
+  std::printf(
+      "[param] %s: %zu base faces, %zu removals; unit-disk %zu, flipped-star %zu, outside %zu (worst %.2e); "
+      "back-facing %zu (fixed %zu), max dist to T0 %.4g; folded %zu, degenerate %zu, no chart %zu, "
+      "coverage %.6f; area distortion %.4f, angle distortion %.4f over %.1f%% of the area\n",
+      name.c_str(), p.base.mesh.triangles.size(), p.stats.nodes_applied, p.stats.unit_disk_flattenings,
+      p.stats.flipped_star_flattenings, p.stats.points_outside, p.stats.worst_outside, p.stats.initial_back_facing,
+      p.stats.initial_back_facing_fixed, p.stats.initial_max_distance, b.folded, b.degenerate, b.no_common_vertex,
+      b.coverage, d.area_distortion, d.angle_distortion, 100.0 * d.measured_area_fraction);
+}
+
+// Parametrizes, checks every invariant, returns the result for further checks.
+Parametrization check_param(const test::MtFixture& f, std::span<const std::uint8_t> applied, const ParamOptions& o,
+                            const std::string& what) {
+  Parametrization p = parametrize(*f.graph, f.mesh, applied, o);
+  EXPECT_EQ(p.vertex_location.size(), f.mesh.n_vertices());
+  EXPECT_EQ(p.sample_location.size(), f.mt.samples.size());
+  EXPECT_EQ(p.stats.unmapped_vertices, 0u);
+  EXPECT_EQ(p.stats.unmapped_samples, 0u);
+  expect_valid_locations(p.vertex_location, p.base.mesh.triangles.size(), what + " vertices");
+  expect_valid_locations(p.sample_location, p.base.mesh.triangles.size(), what + " samples");
+  // A sample kept by the front sits on its own corner of its base face.
+  std::vector<std::uint32_t> base_vertex(f.mt.samples.size(), BaseLocation::none);
+  for (std::uint32_t i = 0; i < p.base.vertex_sample.size(); ++i) base_vertex[p.base.vertex_sample[i]] = i;
+  std::size_t off_corner = 0;
+  for (std::uint32_t s = 0; s < f.mt.samples.size(); ++s) {
+    if (base_vertex[s] == BaseLocation::none) continue;
+    const BaseLocation& l = p.sample_location[s];
+    const Triangle& t = p.base.mesh.triangles[l.face];
+    const std::array<double, 3> b{1.0 - l.u - l.v, l.u, l.v};
+    bool at_corner = false;
+    for (int k = 0; k < 3; ++k) at_corner = at_corner || (t[k] == base_vertex[s] && b[k] > 1.0 - 1e-9);
+    off_corner += at_corner ? 0 : 1;
+  }
+  EXPECT_EQ(off_corner, 0u) << what;
+  const BijectivityReport b = check_bijectivity(p, f.mesh);
+  const DistortionReport d = map_distortion(p, f.mesh);
+  print(what, p, b, d);
+  EXPECT_TRUE(b.bijective()) << what << ": folded " << b.folded << ", degenerate " << b.degenerate
+                             << ", no chart " << b.no_common_vertex << ", coverage " << b.coverage;
+  EXPECT_EQ(b.triangles, f.mesh.n_faces());
+  EXPECT_GE(d.area_distortion, 0.0);
+  EXPECT_GE(d.angle_distortion, 0.0);
+  EXPECT_GT(d.measured_triangles, 0u);
+  return p;
+}
+
+}  // namespace
+
+TEST(Parametrization, SphereDrainIsBijective) {
+  const test::MtFixture& f = test::sphere_mt();
+  const Parametrization p = check_param(f, drain_front(*f.graph), {}, "sphere drain h=1");
+  EXPECT_EQ(p.stats.nodes_applied, f.graph->n_nodes() - 2u);
+  EXPECT_LT(p.stats.initial_max_distance, 0.05);
+}
+
+TEST(Parametrization, ExponentialMapAndUniformAnglesAreBijectiveToo) {
+  const test::MtFixture& f = test::sphere_mt();
+  (void)check_param(f, drain_front(*f.graph), {.h = 0.0}, "sphere drain h=0");
+  (void)check_param(f, drain_front(*f.graph), {.angles = StarAngles::uniform}, "sphere drain uniform angles");
+}
+
+TEST(Parametrization, TorusAtATriangleBudget) {
+  const test::MtFixture& f = test::torus_mt();
+  const UniformFront u = uniform_front_for_budget(*f.graph, 300);
+  const Extraction e = extract_static(*f.graph, {.uniform_radius = u.radius});
+  const Parametrization p = check_param(f, e.applied, {}, "torus budget 300");
+  EXPECT_EQ(p.base.mesh.triangles.size(), e.triangles.size());
+  (void)check_param(f, drain_front(*f.graph), {}, "torus drain");
+}
+
+TEST(Parametrization, TheCheckCatchesScrambledMaps) {
+  const test::MtFixture& f = test::sphere_mt();
+  const Parametrization good = parametrize(*f.graph, f.mesh, drain_front(*f.graph));
+  ASSERT_TRUE(check_bijectivity(good, f.mesh).bijective());
+  // Mirror every location inside its base face: every image is reflected.
+  Parametrization mirrored = good;
+  for (BaseLocation& l : mirrored.vertex_location) std::swap(l.u, l.v);
+  const BijectivityReport m = check_bijectivity(mirrored, f.mesh);
+  EXPECT_FALSE(m.bijective());
+  EXPECT_GT(m.folded, f.mesh.n_faces() / 2);
+  // Swap the locations of two far-apart vertices: only their triangles break.
+  Parametrization swapped = good;
+  std::uint32_t far = 0;
+  for (Vertex v : f.mesh.vertices()) {
+    if (distance(f.mesh.position(v), f.mesh.position(Vertex(0))) >
+        distance(f.mesh.position(Vertex(far)), f.mesh.position(Vertex(0))))
+      far = v.idx;
+  }
+  std::swap(swapped.vertex_location[0], swapped.vertex_location[far]);
+  const BijectivityReport s = check_bijectivity(swapped, f.mesh);
+  EXPECT_FALSE(s.bijective());
+  EXPECT_GT(s.folded + s.no_common_vertex, 0u);
+  EXPECT_LE(s.folded + s.no_common_vertex, 2u * 8u);  // the two vertices' triangles only
+  // Collapse one vertex's triangles onto a neighbour's location: degenerate images.
+  Parametrization collapsed = good;
+  const Halfedge h = f.mesh.halfedge(Vertex(0));
+  collapsed.vertex_location[0] = collapsed.vertex_location[f.mesh.to_vertex(h).idx];
+  EXPECT_FALSE(check_bijectivity(collapsed, f.mesh).bijective());
+  // An unmapped vertex.
+  Parametrization missing = good;
+  missing.vertex_location[3] = BaseLocation{};
+  EXPECT_EQ(check_bijectivity(missing, f.mesh).unmapped, f.mesh.valence(Vertex(3)));
+}
+
+TEST(Parametrization, RefusesAnInvalidFront) {
+  const test::MtFixture& f = test::sphere_mt();
+  std::vector<std::uint8_t> applied(f.graph->n_nodes(), 1);  // the drain applied
+  EXPECT_THROW((void)parametrize(*f.graph, f.mesh, applied), InvalidArgument);
+  applied.assign(f.graph->n_nodes(), 0);  // not even the root
+  EXPECT_THROW((void)parametrize(*f.graph, f.mesh, applied), InvalidArgument);
+  EXPECT_THROW((void)parametrize(*f.graph, f.mesh, drain_front(*f.graph), {.h = 2.0}), InvalidArgument);
+}
+
+TEST(Parametrization, SphereRemeshLiesOnTheSphere) {
+  const test::MtFixture& f = test::sphere_mt();
+  const Parametrization p = parametrize(*f.graph, f.mesh, drain_front(*f.graph));
+  const std::size_t faces = p.base.mesh.triangles.size();
+  for (int k : {1, 4, 8}) {
+    const Remesh r = semi_regular_remesh(p, f.mesh, k);
+    EXPECT_EQ(r.mesh.triangles.size(), faces * k * k);
+    // Closed: V - E + F = 2 with E = 3F/2; shared edge points make V = base V + E_b (k-1) + F_b (k-1)(k-2)/2.
+    const std::size_t base_v = p.base.mesh.points.size(), base_e = faces * 3 / 2;
+    EXPECT_EQ(r.mesh.points.size(), base_v + base_e * (k - 1) + faces * (k - 1) * (k - 2) / 2) << k;
+    const TopologyReport t = analyze_topology(r.mesh);
+    EXPECT_TRUE(t.is_closed_connected_oriented_manifold()) << k;
+    EXPECT_EQ(t.genus, 0);
+    EXPECT_EQ(r.unlocated, 0u) << k;
+    double worst = 0.0;
+    for (const Vec3& x : r.mesh.points) worst = std::max(worst, std::abs(norm(x) - 1.0));
+    std::printf("[param] sphere remesh k=%d: %zu triangles, max | |x| - 1 | = %.3e\n", k, r.mesh.triangles.size(),
+                worst);
+    // icosphere(4) lies within 1 - cos(edge/2) ~ 1e-3 of the unit sphere.
+    EXPECT_LT(worst, 2e-3) << k;
+    // Every remesh triangle keeps the outward orientation of the sphere.
+    std::size_t inward = 0;
+    for (const Triangle& tri : r.mesh.triangles) {
+      const Vec3 n = cross(r.mesh.points[tri[1]] - r.mesh.points[tri[0]], r.mesh.points[tri[2]] - r.mesh.points[tri[0]]);
+      inward += dot(n, r.mesh.points[tri[0]]) <= 0.0 ? 1 : 0;
+    }
+    EXPECT_EQ(inward, 0u) << k;
+  }
+  EXPECT_THROW((void)semi_regular_remesh(p, f.mesh, 0), InvalidArgument);
+}
+
+TEST(Parametrization, BaseEdgesAreTracedAndChartsCoverEveryFace) {
+  const test::MtFixture& f = test::sphere_mt();
+  const Parametrization p = parametrize(*f.graph, f.mesh, drain_front(*f.graph));
+  const TracedEdges e = trace_base_edges(p, f.mesh);
+  std::printf("[param] sphere traced edges: %zu of %zu complete, %zu polylines\n", e.complete, e.base_edges,
+              e.polylines.size());
+  EXPECT_EQ(e.base_edges, p.base.mesh.triangles.size() * 3 / 2);
+  EXPECT_EQ(e.complete, e.base_edges);
+  EXPECT_EQ(e.polylines.size(), e.base_edges);
+  // Every traced point lies on the input surface (here: near the unit sphere).
+  for (const Vec3& x : e.points) EXPECT_LT(std::abs(norm(x) - 1.0), 2e-3);
+  const std::vector<std::uint32_t> charts = face_charts(p, f.mesh);
+  ASSERT_EQ(charts.size(), f.mesh.n_faces());
+  std::vector<std::size_t> per_face(p.base.mesh.triangles.size(), 0);
+  for (std::uint32_t c : charts) {
+    ASSERT_LT(c, per_face.size());
+    ++per_face[c];
+  }
+  for (std::size_t c : per_face) EXPECT_GT(c, 0u);
+}
+
+// Real meshes at coarse radii (fast; topology recovery is needed at these radii).
+class ParamData : public ::testing::TestWithParam<std::tuple<const char*, double, long long>> {};
+
+TEST_P(ParamData, DrainMapIsBijective) {
+  const auto& [file, radius, genus] = GetParam();
+  HPDSMT_REQUIRE_DATA(path, file);
+  test::MtFixture f;
+  f.name = file;
+  f.mesh = load_closed_surface(path).mesh;
+  SamplingOptions opt;
+  opt.finest_radius = radius;
+  f.sampling = sample_hierarchy(f.mesh, opt);
+  f.mt = build_mt(f.mesh, f.sampling).mt;
+  f.genus = genus;
+  f.graph = std::make_unique<MtGraph>(f.mt);
+  const Parametrization p = check_param(f, drain_front(*f.graph), {}, std::string(file) + " drain");
+  EXPECT_EQ(analyze_topology(p.base.mesh).genus, genus);
+  const TracedEdges e = trace_base_edges(p, f.mesh);
+  std::printf("[param] %s traced edges: %zu of %zu complete\n", file, e.complete, e.base_edges);
+  EXPECT_EQ(e.complete, e.base_edges);
+}
+
+INSTANTIATE_TEST_SUITE_P(Meshes, ParamData,
+                         ::testing::Values(std::tuple{"kitten.off", 6.0, 1LL}, std::tuple{"fertility.off", 8.0, 4LL}),
+                         [](const auto& param_info) {
+                           std::string n = std::get<0>(param_info.param);
+                           return n.substr(0, n.find('.'));
+                         });
