@@ -18,6 +18,7 @@ Runner add_stats_command(CLI::App& app);
 Runner add_sample_command(CLI::App& app);
 Runner add_build_command(CLI::App& app);
 Runner add_extract_command(CLI::App& app);
+Runner add_param_command(CLI::App& app);
 
 /// Fields every --json report carries: tool version and the input's hash.
 nlohmann::json report_header(const std::string& command, const std::string& input_file);

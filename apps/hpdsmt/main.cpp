@@ -44,6 +44,7 @@ int run(int argc, char** argv) {
   add(&hpdsmt::cli::add_sample_command);
   add(&hpdsmt::cli::add_build_command);
   add(&hpdsmt::cli::add_extract_command);
+  add(&hpdsmt::cli::add_param_command);
 
   try {
     app.parse(argc, argv);

@@ -68,6 +68,99 @@ void flatten(const MultiTriangulation& mt, std::uint32_t p, const std::vector<st
   }
 }
 
+// Input triangles around v whose image is not positive (folded, collapsed or without chart).
+std::size_t bad_around(const param_detail::BaseCharts& charts, const TriangleSoup& soup,
+                       const std::vector<std::vector<std::uint32_t>>& faces_of, const std::vector<BaseLocation>& loc,
+                       std::uint32_t v) {
+  std::size_t bad = 0;
+  for (std::uint32_t t : faces_of[v]) {
+    const param_detail::TriangleImage im = param_detail::image_of(charts, loc, soup.triangles[t]);
+    if (im.kind == param_detail::TriangleImage::Kind::unmapped) continue;
+    if (im.kind == param_detail::TriangleImage::Kind::no_chart) {
+      ++bad;
+      continue;
+    }
+    const double area = 0.5 * param_detail::orient(im.q[0], im.q[1], im.q[2]);
+    bad += area > 1e-14 * im.reference_area ? 0 : 1;
+  }
+  return bad;
+}
+
+void untangle(Parametrization& out, const TriangleMesh& input, int passes) {
+  const param_detail::BaseCharts charts(out.base.mesh);
+  const TriangleSoup soup = input.to_soup();
+  std::vector<std::vector<std::uint32_t>> faces_of(input.n_vertices());
+  for (std::uint32_t t = 0; t < soup.triangles.size(); ++t) {
+    for (std::uint32_t v : soup.triangles[t]) faces_of[v].push_back(t);
+  }
+  auto& loc = out.vertex_location;
+  for (std::uint32_t t = 0; t < soup.triangles.size(); ++t) {
+    const param_detail::TriangleImage im = param_detail::image_of(charts, loc, soup.triangles[t]);
+    if (im.kind == param_detail::TriangleImage::Kind::unmapped) continue;
+    const bool bad = im.kind == param_detail::TriangleImage::Kind::no_chart ||
+                     !(0.5 * param_detail::orient(im.q[0], im.q[1], im.q[2]) > 1e-14 * im.reference_area);
+    out.stats.folded_before_untangle += bad ? 1 : 0;
+  }
+  for (int pass = 0; pass < passes; ++pass) {
+    std::size_t moved = 0;
+    for (Vertex v : input.vertices()) {
+      if (!loc[v.idx].valid()) continue;
+      const std::size_t bad = bad_around(charts, soup, faces_of, loc, v.idx);
+      if (bad == 0) continue;
+      std::vector<std::uint32_t> ring_faces{loc[v.idx].face};
+      const std::vector<Vertex> ring = input.one_ring(v);
+      bool mapped = true;
+      for (Vertex n : ring) {
+        mapped = mapped && loc[n.idx].valid();
+        if (mapped) ring_faces.push_back(loc[n.idx].face);
+      }
+      if (!mapped) continue;
+      const std::uint32_t w = charts.common_vertex(ring_faces);
+      if (w == BaseLocation::none) continue;
+      param_detail::Vec2 mean;
+      std::vector<param_detail::Vec2> ring_q;
+      for (Vertex n : ring) {
+        ring_q.push_back(param_detail::at(charts.chart_corners(w, loc[n.idx].face), param_detail::bary_of(loc[n.idx])));
+        mean = mean + ring_q.back() * (1.0 / static_cast<double>(ring.size()));
+      }
+      const param_detail::Vec2 here =
+          param_detail::at(charts.chart_corners(w, loc[v.idx].face), param_detail::bary_of(loc[v.idx]));
+      // Candidates: the neighbours' mean, then points between it and the current image and
+      // between it and each neighbour (a non-convex ring's kernel need not hold the mean).
+      std::vector<param_detail::Vec2> targets{mean, (mean + here) * 0.5};
+      for (const param_detail::Vec2& q : ring_q) targets.push_back(mean * 0.75 + q * 0.25);
+      const BaseLocation old = loc[v.idx];
+      std::size_t best_bad = bad;
+      BaseLocation best_loc = old;
+      for (const param_detail::Vec2& target : targets) {
+        double best = -std::numeric_limits<double>::infinity();
+        BaseLocation candidate;
+        for (const auto& s : charts.star(w)) {
+          const std::array<double, 3> b = param_detail::barycentric(target, s.corners);
+          const double m = std::min({b[0], b[1], b[2]});
+          if (m > best) {
+            best = m;
+            const std::array<double, 3> c = param_detail::clamp_barycentric(b);
+            candidate = {s.face, c[1], c[2]};
+          }
+        }
+        if (best < -1e-9) continue;
+        loc[v.idx] = candidate;
+        const std::size_t now = bad_around(charts, soup, faces_of, loc, v.idx);
+        if (now < best_bad) {
+          best_bad = now;
+          best_loc = candidate;
+        }
+        if (best_bad == 0) break;
+      }
+      loc[v.idx] = best_loc;
+      if (best_bad < bad) ++moved;
+    }
+    out.stats.untangle_moves += moved;
+    if (moved == 0) break;
+  }
+}
+
 }  // namespace
 
 std::vector<std::uint8_t> drain_front(const MtGraph& graph) {
@@ -120,29 +213,65 @@ Parametrization parametrize(const MtGraph& graph, const TriangleMesh& input, std
       continue;
     }
     hint = hit.face;
-    if (dot(root_normal[hit.face], normal) < 0.0) {
-      // Thin parts: the nearest sheet of T_0 may be the other side. Take the nearest
-      // front-facing triangle within a few times the distance, when there is one.
-      ++stats.initial_back_facing;
-      const double reach = 4.0 * std::sqrt(hit.squared_distance) + 1e-12;
+    const bool back_facing = dot(root_normal[hit.face], normal) < 0.0;
+    stats.initial_back_facing += back_facing ? 1 : 0;
+    // The normal line through q approximates the inverse of the closest-point projection of
+    // |T_0| onto the input surface, which is bijective where T_0 is close to the surface;
+    // the closest point of q on |T_0| is not (it collapses concave regions onto edges and
+    // vertices of T_0). Take the nearest front-facing crossing of the line within a few
+    // times the distance, else the closest point.
+    if (options.initial == InitialLocation::normal_line || back_facing) {
+      const Vec3 n = normalized(normal);
+      const double reach = 4.0 * std::sqrt(hit.squared_distance) + 1e-9 * (1.0 + norm(q));
       double best = std::numeric_limits<double>::infinity();
       ClosestHit chosen;
       for (std::uint32_t f : tree.triangles_in_ball(q, reach)) {
-        if (dot(root_normal[f], normal) <= 0.0) continue;
+        if (dot(root_normal[f], n) <= 0.0) continue;
         const auto& tv = root_soup.triangles[f];
-        const TriangleClosestPoint cp =
-            closest_point_on_triangle(q, root_soup.points[tv[0]], root_soup.points[tv[1]], root_soup.points[tv[2]]);
-        if (cp.squared_distance < best) {
-          best = cp.squared_distance;
+        const Vec3& a = root_soup.points[tv[0]];
+        const Vec3& b = root_soup.points[tv[1]];
+        const Vec3& c = root_soup.points[tv[2]];
+        const double denom = dot(root_normal[f], n);
+        const double t = dot(root_normal[f], a - q) / denom;
+        const Vec3 x = q + n * t;
+        const double area = norm(root_normal[f]);
+        const double b0 = dot(cross(b - x, c - x), root_normal[f]) / (area * area);
+        const double b1 = dot(cross(c - x, a - x), root_normal[f]) / (area * area);
+        const double b2 = 1.0 - b0 - b1;
+        if (b0 < -1e-12 || b1 < -1e-12 || b2 < -1e-12) continue;
+        if (std::abs(t) < best) {
+          best = std::abs(t);
           chosen.face = f;
-          chosen.point = cp.point;
-          chosen.squared_distance = cp.squared_distance;
-          chosen.barycentric = {cp.barycentric[0], cp.barycentric[1], cp.barycentric[2]};
+          chosen.point = x;
+          chosen.squared_distance = t * t;
+          chosen.barycentric = {b0, b1, b2};
         }
       }
       if (chosen.found()) {
-        ++stats.initial_back_facing_fixed;
+        stats.initial_normal_line += 1;
+        stats.initial_back_facing_fixed += back_facing ? 1 : 0;
         hit = chosen;
+        hit.barycentric = param_detail::clamp_barycentric(hit.barycentric);
+      } else if (back_facing) {
+        ClosestHit front;
+        double nearest = std::numeric_limits<double>::infinity();
+        for (std::uint32_t f : tree.triangles_in_ball(q, reach)) {
+          if (dot(root_normal[f], n) <= 0.0) continue;
+          const auto& tv = root_soup.triangles[f];
+          const TriangleClosestPoint cp = closest_point_on_triangle(q, root_soup.points[tv[0]],
+                                                                    root_soup.points[tv[1]], root_soup.points[tv[2]]);
+          if (cp.squared_distance < nearest) {
+            nearest = cp.squared_distance;
+            front.face = f;
+            front.point = cp.point;
+            front.squared_distance = cp.squared_distance;
+            front.barycentric = cp.barycentric;
+          }
+        }
+        if (front.found()) {
+          ++stats.initial_back_facing_fixed;
+          hit = front;
+        }
       }
     }
     const double d = std::sqrt(hit.squared_distance);
@@ -300,6 +429,7 @@ Parametrization parametrize(const MtGraph& graph, const TriangleMesh& input, std
     out.sample_location.push_back(location(points[std::size_t{nv} + s]));
     if (!out.sample_location.back().valid()) ++stats.unmapped_samples;
   }
+  untangle(out, input, options.untangle_passes);
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

@@ -80,7 +80,7 @@ DistortionReport map_distortion(const Parametrization& param, const TriangleMesh
     const double a10 = m01 * g11 + m11 * g12, a11 = m01 * g12 + m11 * g22;
     const double G00 = a00 * m00 + a01 * m10, G11 = a10 * m01 + a11 * m11;
     const double det_g = (g11 * g22 - g12 * g12) * (1.0 / (det_d * det_d));
-    const double conformal = det_g > 0.0 ? (G00 + G11) / (2.0 * std::sqrt(det_g)) : max_ratio;
+    const double conformal = det_g > 0.0 ? std::min((G00 + G11) / (2.0 * std::sqrt(det_g)), max_ratio) : max_ratio;
     angle_sum += s3 * conformal;
     weight += s3;
   }

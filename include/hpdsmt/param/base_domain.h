@@ -24,11 +24,23 @@ enum class StarAngles {
   uniform,    ///< every star triangle counts pi/3, a = 6 / valence (the paper's formula)
 };
 
+/// How an input vertex is first located on |T_0|, the root mesh over the samples.
+enum class InitialLocation {
+  closest_point,  ///< its closest point on |T_0| (default)
+  normal_line,    ///< where the line along its vertex normal meets |T_0| nearest (folds more on
+                  ///< coarse inputs, whose vertex normals cross: see docs/parametrization.md)
+};
+
 struct ParamOptions {
   /// Exponent of the re-scaled polar map: 1 keeps the 3D distances to the removed sample
   /// (the paper's default), 0 gives the conformal map z^a of MAPS.
   double h = 1.0;
   StarAngles angles = StarAngles::geometric;
+  InitialLocation initial = InitialLocation::closest_point;
+  /// MAPS' local fix for the input triangles the projection onto |T_0| folds: passes of
+  /// moving a vertex of a folded or collapsed triangle to the mean of its neighbours' images
+  /// in a chart of the base domain, kept only when fewer of its triangles fold; 0 disables.
+  int untangle_passes = 10;
 };
 
 /// A point of the base domain: base face `face` (an index into the base mesh's triangles)
@@ -58,6 +70,9 @@ struct ParamStats {
   double initial_mean_distance = 0.0;
   std::size_t initial_back_facing = 0;  ///< closest T_0 triangle faced away from the vertex normal
   std::size_t initial_back_facing_fixed = 0;  ///< of those, relocated to a front-facing triangle nearby
+  std::size_t initial_normal_line = 0;  ///< located on the normal line (else: closest point)
+  std::size_t folded_before_untangle = 0;  ///< input triangles whose image folded or collapsed before the fix
+  std::size_t untangle_moves = 0;          ///< vertex moves the fix kept
   std::size_t unmapped_vertices = 0;  ///< input vertices without a base location (0 unless the MT is broken)
   std::size_t unmapped_samples = 0;   ///< MT samples used by no root triangle
   double seconds = 0.0;
