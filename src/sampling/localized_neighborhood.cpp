@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <queue>
 
 namespace hpdsmt {
@@ -92,15 +93,15 @@ const std::vector<std::uint32_t>& NeighborhoodQuery::faces_within(const Vec3& ce
   return faces_;
 }
 
-const std::vector<std::pair<std::uint32_t, double>>& NeighborhoodQuery::entry_radii(const Vec3& center,
-                                                                                    std::uint32_t start_face,
-                                                                                    double limit) {
+template <bool kToTarget>
+double NeighborhoodQuery::bottleneck_flood(const Vec3& center, std::uint32_t start_face, std::uint32_t target_face,
+                                           double limit) {
   next_generation();
   const std::uint32_t* neighbor = adjacency_->neighbor.data();
   const std::uint32_t* corner = adjacency_->corner.data();
   const Vec3* points = mesh_.positions().data();
   const double limit2_out = limit * limit * above;
-  entries_.clear();
+  if (!kToTarget) entries_.clear();
   std::vector<HeapItem>& heap = heap_;
   heap.clear();
   const auto push = [&heap](double d, std::uint32_t f) {
@@ -117,7 +118,11 @@ const std::vector<std::pair<std::uint32_t, double>>& NeighborhoodQuery::entry_ra
     heap.pop_back();
     if (d > best_[f]) continue;
     if (best_[f] < 0.0) continue;  // already finished
-    entries_.emplace_back(f, d);
+    if (kToTarget) {
+      if (f == target_face) return d;
+    } else {
+      entries_.emplace_back(f, d);
+    }
     best_[f] = -1.0;  // finished
     for (std::uint32_t k = 0; k < 3; ++k) {
       const std::uint32_t g = neighbor[3 * f + k];
@@ -138,8 +143,20 @@ const std::vector<std::pair<std::uint32_t, double>>& NeighborhoodQuery::entry_ra
       }
     }
   }
+  return std::numeric_limits<double>::infinity();
+}
+
+const std::vector<std::pair<std::uint32_t, double>>& NeighborhoodQuery::entry_radii(const Vec3& center,
+                                                                                    std::uint32_t start_face,
+                                                                                    double limit) {
+  bottleneck_flood<false>(center, start_face, Face::invalid_index, limit);
   // Faces are finished in (entry radius, face index) order: already sorted.
   return entries_;
+}
+
+double NeighborhoodQuery::entry_radius(const Vec3& center, std::uint32_t start_face, std::uint32_t target_face,
+                                       double limit) {
+  return bottleneck_flood<true>(center, start_face, target_face, limit);
 }
 
 }  // namespace hpdsmt

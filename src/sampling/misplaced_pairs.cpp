@@ -35,7 +35,6 @@ void clip_to_halfspace(const Vec3& a, const Vec3& b, const Vec3& p, const Vec3& 
 
 MisplacedPairs count_misplaced_pairs(const TriangleMesh& mesh, const std::vector<SurfacePoint>& samples, double alpha,
                                      double beta) {
-  MisplacedPairs out;
   std::vector<Vec3> pos(samples.size());
   for (std::size_t i = 0; i < samples.size(); ++i) pos[i] = position(mesh, samples[i]);
   const PointGrid near_alpha(pos, alpha);
@@ -46,8 +45,17 @@ MisplacedPairs count_misplaced_pairs(const TriangleMesh& mesh, const std::vector
     });
   }
   std::sort(candidates.begin(), candidates.end());
+  return count_misplaced_pairs(mesh, samples, candidates, beta);
+}
+
+MisplacedPairs count_misplaced_pairs(const TriangleMesh& mesh, const std::vector<SurfacePoint>& samples,
+                                     const std::vector<std::pair<std::uint32_t, std::uint32_t>>& candidates,
+                                     double beta) {
+  MisplacedPairs out;
   out.candidates = candidates.size();
   if (candidates.empty()) return out;
+  std::vector<Vec3> pos(samples.size());
+  for (std::size_t i = 0; i < samples.size(); ++i) pos[i] = position(mesh, samples[i]);
 
   NeighborhoodQuery query(mesh);
   std::map<std::uint32_t, std::vector<std::uint32_t>> reach;  // sample -> sorted faces of N_beta

@@ -7,8 +7,11 @@
 #include <limits>
 #include <memory>
 #include <numeric>
+#include <span>
 #include <sstream>
 #include <tuple>
+
+#include <unordered_map>
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -41,12 +44,19 @@ struct Fragment {
   std::uint32_t checked = 0;
 };
 
-// A registered neighbourhood: the sample and its position, kept with the face's list so the
-// coverage tests read contiguous memory.
+// A registered neighbourhood: the sample, its position and the radius at which its inflating
+// neighbourhood enters the face (the face is in N_r(sample) iff enter < r), kept with the
+// face's list so the coverage tests read contiguous memory. Every sample floods once, when
+// it is created, up to the radius of the level before its own; the lists then serve every
+// later level (N_r shrinks with r, and the entry radii say exactly which faces remain) and
+// the grading of its level and the later ones.
 struct Ball {
   Vec3 p;
+  double enter;
   std::uint32_t id;
 };
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct FaceGeometry {
   Vec3 a, ab, ac;
@@ -66,36 +76,55 @@ class LevelSampler {
         adjacency_(std::make_shared<const FaceAdjacency>(mesh)),
         query_(mesh, adjacency_),
         queries_([this] { return NeighborhoodQuery(mesh_, adjacency_); }),
-        disks_(mesh.n_faces()) {}
+        disks_(mesh.n_faces()),
+        bound_(mesh.n_faces(), kInf) {}
 
   [[nodiscard]] const std::shared_ptr<const FaceAdjacency>& adjacency() const { return adjacency_; }
+  /// Per face, the registered neighbourhoods with entry radius below the current level's
+  /// flood limit, in sample order.
+  [[nodiscard]] const std::vector<std::vector<Ball>>& disks() const { return disks_; }
 
-  SamplingLevel run(std::uint32_t level, double radius, std::uint32_t n_levels) {
+  /// Samples level `level` at `radius`; its new samples flood up to `flood_limit` (the
+  /// previous level's radius, >= radius).
+  SamplingLevel run(std::uint32_t level, double radius, double flood_limit, std::uint32_t n_levels) {
     const auto t0 = Clock::now();
     SamplingLevel info;
     info.level = level;
     info.radius = radius;
     radius_ = radius;
     radius2_ = radius * radius;
+    flood_limit_ = flood_limit;
     blocked_cover_ = 0.0;
     Random rng(options_.seed, level);
 
-    for (auto& d : disks_) d.clear();
-    pos_.resize(samples_.size());
-    for (std::size_t s = 0; s < samples_.size(); ++s) pos_[s] = samples_[s].position;
-    register_all_disks();
+    const std::uint32_t nf = mesh_.n_faces();
+    constexpr std::uint32_t chunk = 4096;
+    const std::uint32_t n_chunks = (nf + chunk - 1) / chunk;
+    // Forget the neighbourhood pieces no later use needs: only entries below the flood limit
+    // of this level's samples (which the grading of this level reads) stay.
+    tbb::parallel_for(std::uint32_t{0}, n_chunks, [&](std::uint32_t c) {
+      for (std::uint32_t f = c * chunk; f < std::min(nf, (c + 1) * chunk); ++f) {
+        std::erase_if(disks_[f], [&](const Ball& b) { return !(b.enter < flood_limit); });
+      }
+    });
 
-    // The faces no single ball covers, found in parallel by fixed chunks kept in order.
+    // The faces not covered by the previous level's balls at this radius, found in parallel
+    // by fixed chunks kept in order. A face whose certified bound on the distance to the
+    // nearest sample is below the radius is covered without a test: the bound only
+    // decreases as samples are added.
     std::vector<Fragment> fragments;
     {
-      const std::uint32_t nf = mesh_.n_faces();
-      constexpr std::uint32_t chunk = 4096;
-      const std::uint32_t n_chunks = (nf + chunk - 1) / chunk;
+      const double skip_below = radius * (1.0 - 1e-9);
       std::vector<std::vector<Fragment>> open(n_chunks);
       tbb::parallel_for(std::uint32_t{0}, n_chunks, [&](std::uint32_t c) {
         for (std::uint32_t f = c * chunk; f < std::min(nf, (c + 1) * chunk); ++f) {
+          if (bound_[f] < skip_below) continue;
           Fragment frag{f, 0, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
-          if (!covered(frag)) {
+          double bound = kInf;
+          if (covered(frag, disks_[f], &bound)) {
+            bound_[f] = bound;
+          } else {
+            bound_[f] = kInf;
             frag.checked = static_cast<std::uint32_t>(disks_[f].size());
             open[c].push_back(frag);
           }
@@ -107,6 +136,7 @@ class LevelSampler {
     const std::size_t before = samples_.size();
     std::vector<double> cumulative;
     std::vector<Fragment> next;
+    std::vector<Refined> refined;
     while (!fragments.empty()) {
       // Dart throwing, area-weighted over the remaining fragments.
       cumulative.resize(fragments.size());
@@ -142,42 +172,29 @@ class LevelSampler {
         ++info.darts;
         if (!try_insert(SurfacePoint{frag.face, u, v}, level, info)) ++info.rejected_darts;
       }
-      // Void refinement: drop covered fragments, split the others.
+      // Void refinement: drop covered fragments, split the others. No sample is added
+      // meanwhile, so the fragments are refined in parallel by fixed chunks kept in order.
       ++info.rounds;
       info.fragments += fragments.size();
+      constexpr std::size_t frag_chunk = 512;
+      const std::size_t n_frag_chunks = (fragments.size() + frag_chunk - 1) / frag_chunk;
+      refined.resize(std::max(refined.size(), n_frag_chunks));
+      tbb::parallel_for(std::size_t{0}, n_frag_chunks, [&](std::size_t c) {
+        Refined& out = refined[c];
+        out.clear();
+        NeighborhoodQuery& query = queries_.local();
+        for (std::size_t i = c * frag_chunk; i < std::min(fragments.size(), (c + 1) * frag_chunk); ++i) {
+          refine(fragments[i], query, out);
+        }
+      });
       next.clear();
-      for (const Fragment& frag : fragments) {
-        if (frag.checked != disks_[frag.face].size() && covered(frag)) continue;
-        if (static_cast<int>(frag.depth) >= options_.max_fragment_depth) {
-          if (blocked(frag, true)) {
-            ++info.blocked_fragments;
-          } else {
-            ++info.unresolved_fragments;
-          }
-          continue;
-        }
-        if (frag.depth >= 2 && blocked(frag, false)) {
-          ++info.blocked_fragments;
-          ++info.asymmetric_rejections;
-          continue;
-        }
-        const double mu[3] = {0.5 * (frag.u[0] + frag.u[1]), 0.5 * (frag.u[1] + frag.u[2]),
-                              0.5 * (frag.u[2] + frag.u[0])};
-        const double mv[3] = {0.5 * (frag.v[0] + frag.v[1]), 0.5 * (frag.v[1] + frag.v[2]),
-                              0.5 * (frag.v[2] + frag.v[0])};
-        const std::uint32_t d = frag.depth + 1;
-        Fragment children[4] = {
-            {frag.face, d, {frag.u[0], mu[0], mu[2]}, {frag.v[0], mv[0], mv[2]}},
-            {frag.face, d, {mu[0], frag.u[1], mu[1]}, {mv[0], frag.v[1], mv[1]}},
-            {frag.face, d, {mu[2], mu[1], frag.u[2]}, {mv[2], mv[1], frag.v[2]}},
-            {frag.face, d, {mu[0], mu[1], mu[2]}, {mv[0], mv[1], mv[2]}},
-        };
-        for (Fragment& c : children) {
-          if (!covered(c)) {
-            c.checked = static_cast<std::uint32_t>(disks_[c.face].size());
-            next.push_back(c);
-          }
-        }
+      for (std::size_t c = 0; c < n_frag_chunks; ++c) {
+        const Refined& out = refined[c];
+        next.insert(next.end(), out.kept.begin(), out.kept.end());
+        info.blocked_fragments += out.blocked;
+        info.unresolved_fragments += out.unresolved;
+        info.asymmetric_rejections += out.asymmetric;
+        blocked_cover_ = std::max(blocked_cover_, out.cover);
       }
       fragments.swap(next);
       report_progress(options_.progress, "sampling",
@@ -191,6 +208,75 @@ class LevelSampler {
   }
 
  private:
+  // What the refinement of one chunk of fragments produced.
+  struct Refined {
+    std::vector<Fragment> kept;
+    std::vector<Ball> near;  // scratch: the balls meeting the fragment being refined
+    std::size_t blocked = 0;
+    std::size_t unresolved = 0;
+    std::size_t asymmetric = 0;
+    double cover = 0.0;  // covering radius needed by the blocked fragments
+    void clear() {
+      kept.clear();
+      blocked = unresolved = asymmetric = 0;
+      cover = 0.0;
+    }
+  };
+
+  // Drops a covered fragment, or a blocked one, or keeps its uncovered children.
+  void refine(const Fragment& frag, NeighborhoodQuery& query, Refined& out) const {
+    // Only the balls meeting the fragment matter, for it and its children: a ball whose
+    // centre is at least r + R from the centroid (R: the fragment's circumradius about it)
+    // holds no point of it.
+    const std::vector<Ball>& all_balls = disks_[frag.face];
+    {
+      const Vec3 c0 = point(frag.face, frag.u[0], frag.v[0]);
+      const Vec3 c1 = point(frag.face, frag.u[1], frag.v[1]);
+      const Vec3 c2 = point(frag.face, frag.u[2], frag.v[2]);
+      const Vec3 mid = (c0 + c1 + c2) * (1.0 / 3.0);
+      const double big_r =
+          std::sqrt(std::max({squared_distance(mid, c0), squared_distance(mid, c1), squared_distance(mid, c2)}));
+      const double reach = (radius_ + big_r) * (1.0 + 1e-9);
+      const double reach2 = reach * reach;
+      out.near.clear();
+      for (const Ball& ball : all_balls) {
+        if (ball.enter < radius_ && squared_distance(ball.p, mid) < reach2) out.near.push_back(ball);
+      }
+    }
+    const std::span<const Ball> near(out.near);
+    if (frag.checked != all_balls.size() && covered(frag, near)) return;
+    if (static_cast<int>(frag.depth) >= options_.max_fragment_depth) {
+      if (blocked(frag, true, query, out.cover)) {
+        ++out.blocked;
+      } else {
+        ++out.unresolved;
+      }
+      return;
+    }
+    if (frag.depth >= 2 && blocked(frag, false, query, out.cover)) {
+      ++out.blocked;
+      ++out.asymmetric;
+      return;
+    }
+    const double mu[3] = {0.5 * (frag.u[0] + frag.u[1]), 0.5 * (frag.u[1] + frag.u[2]),
+                          0.5 * (frag.u[2] + frag.u[0])};
+    const double mv[3] = {0.5 * (frag.v[0] + frag.v[1]), 0.5 * (frag.v[1] + frag.v[2]),
+                          0.5 * (frag.v[2] + frag.v[0])};
+    const std::uint32_t d = frag.depth + 1;
+    Fragment children[4] = {
+        {frag.face, d, {frag.u[0], mu[0], mu[2]}, {frag.v[0], mv[0], mv[2]}},
+        {frag.face, d, {mu[0], frag.u[1], mu[1]}, {mv[0], frag.v[1], mv[1]}},
+        {frag.face, d, {mu[2], mu[1], frag.u[2]}, {mv[2], mv[1], frag.v[2]}},
+        {frag.face, d, {mu[0], mu[1], mu[2]}, {mv[0], mv[1], mv[2]}},
+    };
+    for (Fragment& c : children) {
+      if (!covered(c, near)) {
+        c.checked = static_cast<std::uint32_t>(all_balls.size());
+        out.kept.push_back(c);
+      }
+    }
+  }
+
   Vec3 point(std::uint32_t face, double u, double v) const {
     const FaceGeometry& g = geometry_[face];
     return g.a + g.ab * u + g.ac * v;
@@ -208,49 +294,47 @@ class LevelSampler {
     return std::abs(det) * geometry_[f.face].area;
   }
 
-  // The neighbourhoods of all current samples, flooded in parallel by fixed chunks and
-  // merged in chunk order, so every face's list is in sample order whatever the scheduling.
-  void register_all_disks() {
-    const auto n = static_cast<std::uint32_t>(samples_.size());
-    constexpr std::uint32_t chunk = 512;
-    const std::uint32_t n_chunks = (n + chunk - 1) / chunk;
-    std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> found(n_chunks);
-    tbb::parallel_for(std::uint32_t{0}, n_chunks, [&](std::uint32_t c) {
-      NeighborhoodQuery& query = queries_.local();
-      auto& out = found[c];
-      for (std::uint32_t s = c * chunk; s < std::min(n, (c + 1) * chunk); ++s) {
-        const Sample& smp = samples_[s];
-        for (std::uint32_t g : query.faces_within(smp.position, smp.where.face, radius_)) out.emplace_back(g, s);
-      }
-    });
-    for (const auto& out : found) {
-      for (const auto& [g, s] : out) disks_[g].push_back({pos_[s], s});
-    }
-  }
-
   // True when the open balls of the samples whose neighbourhood reaches the face cover the
   // whole fragment. All balls of a level have the radius r, so their union is the union over
   // i of (ball i ∩ Voronoi cell i of the centres): the fragment is covered exactly when, for
   // every i, the part of the fragment closer to centre i than to the other centres (a convex
   // polygon: the triangle clipped by the bisector planes) lies in ball i, i.e. its vertices
   // do. One ball holding the three corners is the quick case.
-  bool covered(const Fragment& f) const {
+  //
+  // With `bound`, a covered fragment also gets an upper bound on the localized distance
+  // from its points to the nearest sample, max(enter, |x - centre|) over the ball of a point
+  // x's cell (its clipped polygon's vertices bound |x - centre|, the polygon being convex),
+  // or over the best single ball holding the corners. It stays valid as samples are added.
+  // `all_balls` holds at least the balls of the face's list that meet the fragment.
+  bool covered(const Fragment& f, std::span<const Ball> all_balls, double* bound = nullptr) const {
     const Vec3 c0 = point(f.face, f.u[0], f.v[0]);
     const Vec3 c1 = point(f.face, f.u[1], f.v[1]);
     const Vec3 c2 = point(f.face, f.u[2], f.v[2]);
-    const std::vector<Ball>& all_balls = disks_[f.face];
     bool held0 = false;
     bool held1 = false;
     bool held2 = false;
+    double single = kInf;  // best single-ball bound, with `bound`
     for (const Ball& ball : all_balls) {
+      if (!(ball.enter < radius_)) continue;
       const Vec3& p = ball.p;
-      const bool in0 = squared_distance(p, c0) < radius2_;
-      const bool in1 = squared_distance(p, c1) < radius2_;
-      const bool in2 = squared_distance(p, c2) < radius2_;
-      if (in0 && in1 && in2) return true;
+      const double d0 = squared_distance(p, c0);
+      const double d1 = squared_distance(p, c1);
+      const double d2 = squared_distance(p, c2);
+      const bool in0 = d0 < radius2_;
+      const bool in1 = d1 < radius2_;
+      const bool in2 = d2 < radius2_;
+      if (in0 && in1 && in2) {
+        if (bound == nullptr) return true;
+        single = std::min(single, std::max(ball.enter, std::sqrt(std::max({d0, d1, d2}))));
+        continue;
+      }
       held0 = held0 || in0;
       held1 = held1 || in1;
       held2 = held2 || in2;
+    }
+    if (single < kInf) {
+      *bound = single;
+      return true;
     }
     // A corner in no ball is an uncovered point (this also settles fewer than two balls).
     if (!(held0 && held1 && held2)) return false;
@@ -264,13 +348,16 @@ class LevelSampler {
     const double reach2 = reach * reach;
     constexpr std::size_t max_vertices = 40;
     std::array<Vec3, max_vertices> balls;
+    std::array<double, max_vertices> enters;
     std::size_t n_balls = 0;
     bool held_m = false;
     for (const Ball& ball : all_balls) {
+      if (!(ball.enter < radius_)) continue;
       const double d2 = squared_distance(ball.p, mid);
       if (!(d2 < reach2)) continue;
       held_m = held_m || d2 < radius2_;
       if (n_balls + 3 >= max_vertices) return false;  // never seen; fall back to splitting
+      enters[n_balls] = ball.enter;
       balls[n_balls++] = ball.p;
     }
     if (!held_m) return false;  // the centroid is an uncovered point
@@ -292,6 +379,8 @@ class LevelSampler {
     std::array<Vec3, max_vertices> poly;
     std::array<Vec3, max_vertices> clipped;
     std::array<std::pair<double, std::uint32_t>, max_vertices> order;
+    double worst = 0.0;  // largest squared distance from a cell's vertex to its centre
+    double worst_enter = 0.0;
     for (std::size_t bi = 0; bi < n_balls; ++bi) {
       const Vec3& xi = balls[bi];
       // The other centres by distance to xi: the nearest bisectors cut the most, so the
@@ -333,24 +422,31 @@ class LevelSampler {
         for (std::size_t k = 0; k < n && inside; ++k) inside = squared_distance(poly[k], xi) < radius2_;
         if (inside) break;  // further clipping keeps it inside ball i
       }
-      if (inside) continue;
-      for (std::size_t k = 0; k < n; ++k) {
-        if (!(squared_distance(poly[k], xi) < radius2_)) return false;
+      if (!inside) {
+        for (std::size_t k = 0; k < n; ++k) {
+          if (!(squared_distance(poly[k], xi) < radius2_)) return false;
+        }
+      }
+      if (bound != nullptr && n > 0) {
+        // The polygon (the cell, or a part of the triangle holding it) lies in ball i.
+        for (std::size_t k = 0; k < n; ++k) worst = std::max(worst, squared_distance(poly[k], xi));
+        worst_enter = std::max(worst_enter, enters[bi]);
       }
     }
+    if (bound != nullptr) *bound = std::max(worst_enter, std::sqrt(worst));
     return true;
   }
 
   std::uint32_t disk_holding(std::uint32_t face, const Vec3& x) const {
     for (const Ball& ball : disks_[face]) {
-      if (squared_distance(ball.p, x) < radius2_) return ball.id;
+      if (ball.enter < radius_ && squared_distance(ball.p, x) < radius2_) return ball.id;
     }
     return Vertex::invalid_index;
   }
 
   // A sample inside N_r(x), or invalid when x could take a sample.
-  std::uint32_t blocking_sample(std::uint32_t face, const Vec3& x) {
-    for (std::uint32_t g : query_.faces_within(x, face, radius_)) {
+  std::uint32_t blocking_sample(std::uint32_t face, const Vec3& x, NeighborhoodQuery& query) const {
+    for (std::uint32_t g : query.faces_within(x, face, radius_)) {
       for (std::uint32_t s : samples_in_face_[g]) {
         if (squared_distance(samples_[s].position, x) < radius2_) return s;
       }
@@ -367,7 +463,7 @@ class LevelSampler {
   // localized distance max(enter_t(face), |t - x|) <= max(enter_t(face), max over corners
   // |t - corner|), the distance being convex; the best candidate gives the bound. It is the
   // beta that the next level's graded prefixes get.
-  bool blocked(const Fragment& f, bool at_depth_limit) {
+  bool blocked(const Fragment& f, bool at_depth_limit, NeighborhoodQuery& query, double& cover) const {
     const double cu = (f.u[0] + f.u[1] + f.u[2]) / 3.0;
     const double cv = (f.v[0] + f.v[1] + f.v[2]) / 3.0;
     const std::array<std::pair<double, double>, 4> probes = {
@@ -382,7 +478,7 @@ class LevelSampler {
         candidates[n_candidates++] = holder;
         continue;
       }
-      const std::uint32_t t = blocking_sample(f.face, x);
+      const std::uint32_t t = blocking_sample(f.face, x, query);
       if (t == Vertex::invalid_index) {
         if (!at_depth_limit) return false;  // a dart may still go there
         continue;
@@ -399,16 +495,12 @@ class LevelSampler {
       double far = 0.0;
       for (const Vec3& c : corners) far = std::max(far, distance(s.position, c));
       if (far >= best) continue;
-      for (const auto& [g, enter] : query_.entry_radii(s.position, s.where.face, std::min(best, 4.0 * radius_))) {
-        if (g == f.face) {
-          best = std::min(best, std::max(enter, far));
-          break;
-        }
-      }
+      const double enter = query.entry_radius(s.position, s.where.face, f.face, std::min(best, 4.0 * radius_));
+      if (enter < kInf) best = std::min(best, std::max(enter, far));
     }
     if (!std::isfinite(best)) return false;
     // A hair above the bound: the neighbourhoods are open balls.
-    blocked_cover_ = std::max(blocked_cover_, best * (1.0 + 1e-12));
+    cover = std::max(cover, best * (1.0 + 1e-12));
     return true;
   }
 
@@ -416,11 +508,14 @@ class LevelSampler {
     const Vec3 q = point(where.face, where.u, where.v);
     // q must lie in no existing sample's neighbourhood ...
     for (const Ball& ball : disks_[where.face]) {
-      if (squared_distance(ball.p, q) < radius2_) return false;
+      if (ball.enter < radius_ && squared_distance(ball.p, q) < radius2_) return false;
     }
-    // ... and its own neighbourhood must hold no sample.
-    const std::vector<std::uint32_t>& reach = query_.faces_within(q, where.face, radius_);
-    for (std::uint32_t g : reach) {
+    // ... and its own neighbourhood must hold no sample. The flood goes on to the flood
+    // limit for the later levels and the grading; the faces of N_r(q) are those entered
+    // below r, first in the list.
+    const std::vector<std::pair<std::uint32_t, double>>& reach = query_.entry_radii(q, where.face, flood_limit_);
+    for (const auto& [g, enter] : reach) {
+      if (!(enter < radius_)) break;
       for (std::uint32_t s : samples_in_face_[g]) {
         if (squared_distance(pos_[s], q) < radius2_) {
           ++info.asymmetric_rejections;
@@ -437,7 +532,7 @@ class LevelSampler {
     samples_.push_back(smp);
     pos_.push_back(q);
     samples_in_face_[where.face].push_back(id);
-    for (std::uint32_t g : reach) disks_[g].push_back({q, id});
+    for (const auto& [g, enter] : reach) disks_[g].push_back({q, enter, id});
     return true;
   }
 
@@ -450,11 +545,56 @@ class LevelSampler {
   NeighborhoodQuery query_;
   tbb::enumerable_thread_specific<NeighborhoodQuery> queries_;
   std::vector<std::vector<Ball>> disks_;
+  // Per face, an upper bound on the localized distance from its points to the nearest
+  // sample, from the last coverage test of the whole face (+inf: unknown).
+  std::vector<double> bound_;
   std::vector<Vec3> pos_;  // samples_[s].position, contiguous
   double radius_ = 0.0;
   double radius2_ = 0.0;
+  double flood_limit_ = 0.0;
   double blocked_cover_ = 0.0;
 };
+
+// A grading conflict: the inflating neighbourhood of `keeper` reaches `victim` (or the
+// reverse, the victim being the new sample of the pair) at radius d.
+struct Conflict {
+  double d;
+  std::uint32_t victim, keeper;
+};
+
+// The removal process of §6.3 over the conflicts of one level (any order: they are sorted
+// here by (d, victim, keeper), a total order), setting alpha; returns the graded order.
+std::vector<std::uint32_t> order_by_conflicts(std::vector<Conflict>& conflicts, std::vector<Sample>& samples,
+                                              std::uint32_t begin, std::uint32_t end, double limit, bool coarsest,
+                                              std::size_t& ungraded) {
+  const auto is_new = [&](std::uint32_t s) { return s >= begin && s < end; };
+  std::sort(conflicts.begin(), conflicts.end(), [](const Conflict& x, const Conflict& y) {
+    return std::tie(x.d, x.victim, x.keeper) < std::tie(y.d, y.victim, y.keeper);
+  });
+  std::vector<char> removed(end - begin, 0);
+  std::vector<std::uint32_t> removal_order;
+  removal_order.reserve(end - begin);
+  for (const Conflict& c : conflicts) {
+    if (removed[c.victim - begin]) continue;
+    if (is_new(c.keeper) && removed[c.keeper - begin]) continue;
+    removed[c.victim - begin] = 1;
+    samples[c.victim].alpha = c.d;
+    removal_order.push_back(c.victim);
+  }
+  // Samples never reached (the last survivor of level 1, or a coverage gap) come first.
+  std::vector<std::uint32_t> order;
+  order.reserve(end - begin);
+  for (std::uint32_t s = begin; s < end; ++s) {
+    if (!removed[s - begin]) {
+      samples[s].alpha = limit;
+      order.push_back(s);
+      if (!coarsest) ++ungraded;
+    }
+  }
+  // Graded insertion order is the reverse of the removal order.
+  order.insert(order.end(), removal_order.rbegin(), removal_order.rend());
+  return order;
+}
 
 // Orders the new samples [begin, end) of one level by the inflating-neighbourhood process
 // of §6.3 and sets their alpha. Returns the permutation (indices into samples) in graded
@@ -464,10 +604,6 @@ std::vector<std::uint32_t> grade_level(const TriangleMesh& mesh, const std::shar
                                        const std::vector<std::vector<std::uint32_t>>& samples_in_face,
                                        std::uint32_t begin, std::uint32_t end, double limit, bool coarsest,
                                        std::size_t& ungraded) {
-  struct Conflict {
-    double d;
-    std::uint32_t victim, keeper;
-  };
   const auto is_new = [&](std::uint32_t s) { return s >= begin && s < end; };
   // Only samples with a new sample closer than the limit can take part in a conflict.
   std::vector<Vec3> positions(end);
@@ -512,33 +648,105 @@ std::vector<std::uint32_t> grade_level(const TriangleMesh& mesh, const std::shar
   });
   std::vector<Conflict> conflicts;
   for (auto& f : found) conflicts.insert(conflicts.end(), f.begin(), f.end());
-  std::sort(conflicts.begin(), conflicts.end(), [](const Conflict& x, const Conflict& y) {
-    return std::tie(x.d, x.victim, x.keeper) < std::tie(y.d, y.victim, y.keeper);
-  });
-  std::vector<char> removed(end - begin, 0);
-  std::vector<std::uint32_t> removal_order;
-  removal_order.reserve(end - begin);
-  for (const Conflict& c : conflicts) {
-    if (removed[c.victim - begin]) continue;
-    if (is_new(c.keeper) && removed[c.keeper - begin]) continue;
-    removed[c.victim - begin] = 1;
-    samples[c.victim].alpha = c.d;
-    removal_order.push_back(c.victim);
-  }
-  // Samples never reached (the last survivor of level 1, or a coverage gap) come first.
-  std::vector<std::uint32_t> order;
-  order.reserve(end - begin);
-  for (std::uint32_t s = begin; s < end; ++s) {
-    if (!removed[s - begin]) {
-      samples[s].alpha = limit;
-      order.push_back(s);
-      if (!coarsest) ++ungraded;
-    }
-  }
-  // Graded insertion order is the reverse of the removal order.
-  order.insert(order.end(), removal_order.rbegin(), removal_order.rend());
-  return order;
+  return order_by_conflicts(conflicts, samples, begin, end, limit, coarsest, ungraded);
 }
+
+// The same grading from the neighbourhood lists the sampler keeps, when they hold every
+// entry below the limit (limit <= the flood limit of the level's samples): the conflicts are
+// the pairs (a, b) of P_w, one of them new, with b in a face g whose list holds a with
+// entry e, and d = max(e, |a - b|) < limit. Only faces whose list holds a new sample (each
+// new sample is in its own face's list, entry 0) can have one. The conflict set is the one
+// grade_level finds by flooding from every sample.
+std::vector<std::uint32_t> grade_level_from_lists(std::vector<Sample>& samples,
+                                                  const std::vector<std::vector<std::uint32_t>>& samples_in_face,
+                                                  const std::vector<std::vector<Ball>>& disks, std::uint32_t begin,
+                                                  std::uint32_t end, double limit, std::size_t& ungraded) {
+  const auto is_new = [&](std::uint32_t s) { return s >= begin && s < end; };
+  const double limit2_margin = limit * limit * (1.0 + 1e-9);
+  const auto nf = static_cast<std::uint32_t>(disks.size());
+  constexpr std::uint32_t chunk = 4096;
+  const std::uint32_t n_chunks = (nf + chunk - 1) / chunk;
+  std::vector<std::vector<Conflict>> found(n_chunks);
+  tbb::parallel_for(std::uint32_t{0}, n_chunks, [&](std::uint32_t c) {
+    std::vector<Conflict>& out = found[c];
+    for (std::uint32_t g = c * chunk; g < std::min(nf, (c + 1) * chunk); ++g) {
+      const std::vector<Ball>& balls = disks[g];
+      // The lists are in sample order: a new sample, if any, is last.
+      if (balls.empty() || balls.back().id < begin) continue;
+      for (const Ball& ball : balls) {
+        if (!(ball.enter < limit)) continue;
+        const std::uint32_t a = ball.id;
+        for (std::uint32_t b : samples_in_face[g]) {
+          if (b >= end) break;
+          if (b == a) continue;
+          if (!is_new(a) && !is_new(b)) continue;
+          const double d2 = squared_distance(ball.p, samples[b].position);
+          if (!(d2 < limit2_margin)) continue;
+          const double d = std::max(ball.enter, std::sqrt(d2));
+          if (!(d < limit)) continue;
+          const std::uint32_t victim = is_new(b) ? b : a;
+          out.push_back({d, victim, victim == b ? a : b});
+        }
+      }
+    }
+  });
+  std::vector<Conflict> conflicts;
+  for (auto& f : found) conflicts.insert(conflicts.end(), f.begin(), f.end());
+  return order_by_conflicts(conflicts, samples, begin, end, limit, false, ungraded);
+}
+
+// Pairs of samples closer than alpha in space, kept from level to level: the pairs of P_w
+// closer than r_w are those of P_{w-1} closer than r_{w-1} that still are, and those with a
+// new sample, found in a grid of all samples whose cells are at least r_w (rebuilt when the
+// radius halves).
+class ClosePairs {
+ public:
+  const std::vector<std::pair<std::uint32_t, std::uint32_t>>& update(const std::vector<Sample>& samples,
+                                                                     std::uint32_t begin, double alpha) {
+    const double alpha2 = alpha * alpha;
+    const auto end = static_cast<std::uint32_t>(samples.size());
+    std::erase_if(pairs_, [&](const std::pair<std::uint32_t, std::uint32_t>& p) {
+      return !(squared_distance(samples[p.first].position, samples[p.second].position) < alpha2);
+    });
+    if (!(h_ > 0.0) || alpha < 0.5 * h_) {
+      h_ = alpha;
+      cells_.clear();
+      for (std::uint32_t i = 0; i < begin; ++i) cells_[key(samples[i].position)].push_back(i);
+    }
+    for (std::uint32_t j = begin; j < end; ++j) cells_[key(samples[j].position)].push_back(j);
+    for (std::uint32_t j = begin; j < end; ++j) {
+      const Vec3& pj = samples[j].position;
+      const auto c = cell(pj);
+      for (long dx = -1; dx <= 1; ++dx) {
+        for (long dy = -1; dy <= 1; ++dy) {
+          for (long dz = -1; dz <= 1; ++dz) {
+            const auto it = cells_.find(pack({c[0] + dx, c[1] + dy, c[2] + dz}));
+            if (it == cells_.end()) continue;
+            for (std::uint32_t i : it->second) {
+              if (i < j && squared_distance(samples[i].position, pj) < alpha2) pairs_.emplace_back(i, j);
+            }
+          }
+        }
+      }
+    }
+    std::sort(pairs_.begin(), pairs_.end());
+    return pairs_;
+  }
+
+ private:
+  [[nodiscard]] std::array<long, 3> cell(const Vec3& p) const {
+    return {static_cast<long>(std::floor(p.x / h_)), static_cast<long>(std::floor(p.y / h_)),
+            static_cast<long>(std::floor(p.z / h_))};
+  }
+  static std::uint64_t pack(const std::array<long, 3>& c) {
+    const auto u = [](long v) { return static_cast<std::uint64_t>(v) & 0x1fffffULL; };
+    return (u(c[0]) << 42) | (u(c[1]) << 21) | u(c[2]);
+  }
+  [[nodiscard]] std::uint64_t key(const Vec3& p) const { return pack(cell(p)); }
+  double h_ = 0.0;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_;
+};
 
 }  // namespace
 
@@ -617,51 +825,62 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
 
   std::vector<Sample> samples;
   std::vector<std::vector<std::uint32_t>> samples_in_face(mesh.n_faces());
-  std::vector<std::uint32_t> level_begin;
-  std::shared_ptr<const FaceAdjacency> adjacency;
+  std::vector<std::uint32_t> graded;
   {
     const auto t0 = Clock::now();
+    double grading = 0.0;
     LevelSampler sampler(mesh, samples, samples_in_face, geometry, options);
-    adjacency = sampler.adjacency();
+    const std::shared_ptr<const FaceAdjacency>& adjacency = sampler.adjacency();
+    ClosePairs close_pairs;
+    const auto radius_of = [&](std::uint32_t w) {
+      return finest * std::pow(options.ratio, -static_cast<double>(n_levels - w));
+    };
     for (std::uint32_t w = 1; w <= n_levels; ++w) {
-      const double r = finest * std::pow(options.ratio, -static_cast<double>(n_levels - w));
-      level_begin.push_back(static_cast<std::uint32_t>(samples.size()));
-      result.levels.push_back(sampler.run(w, r, n_levels));
+      const double r = radius_of(w);
+      // The new samples flood up to the previous level's radius r_{w-1} (r_0 = r_1 / c):
+      // the grading of this level and of the later ones reads no farther.
+      const double flood_limit = radius_of(w - 1);
+      const auto begin = static_cast<std::uint32_t>(samples.size());
+      result.levels.push_back(sampler.run(w, r, flood_limit, n_levels));
+      SamplingLevel& info = result.levels.back();
       if (options.count_misplaced_pairs) {
-        std::vector<SurfacePoint> where;
-        where.reserve(samples.size());
-        for (const Sample& smp : samples) where.push_back(smp.where);
-        const MisplacedPairs mp = count_misplaced_pairs(mesh, where, r, result.levels.back().covering_radius);
-        result.levels.back().close_pairs = mp.candidates;
-        result.levels.back().misplaced_pairs = mp.misplaced;
+        const auto& candidates = close_pairs.update(samples, begin, r);
+        if (!candidates.empty()) {
+          std::vector<SurfacePoint> where;
+          where.reserve(samples.size());
+          for (const Sample& smp : samples) where.push_back(smp.where);
+          const MisplacedPairs mp = count_misplaced_pairs(mesh, where, candidates, info.covering_radius);
+          info.close_pairs = mp.candidates;
+          info.misplaced_pairs = mp.misplaced;
+        }
       }
       report_progress(options.progress, "sampling", static_cast<double>(w) / n_levels);
-    }
-    level_begin.push_back(static_cast<std::uint32_t>(samples.size()));
-    result.seconds_sampling = seconds_since(t0);
-  }
 
-  {
-    const auto t0 = Clock::now();
-    std::vector<std::uint32_t> graded;
-    graded.reserve(samples.size());
-    for (std::uint32_t w = 1; w <= n_levels; ++w) {
+      // Grading (§6.3), right after the level: the neighbourhood lists still hold every
+      // entry below r_{w-1}.
+      const auto tg = Clock::now();
       // Level 1 has no previous level to bound the conflicts: pairs farther than four
       // radii are left unordered, and the samples surviving them get alpha = 4 r_1 (the
       // prefix they end is conflict-free at that radius) and beta = +inf.
-      const double limit = w == 1 ? 4.0 * result.levels[0].covering_radius : result.levels[w - 2].covering_radius;
-      const std::uint32_t begin = level_begin[w - 1];
-      const std::uint32_t end = level_begin[w];
+      const double limit = w == 1 ? 4.0 * info.covering_radius : result.levels[w - 2].covering_radius;
+      const auto end = static_cast<std::uint32_t>(samples.size());
       const std::vector<std::uint32_t> order =
-          grade_level(mesh, adjacency, samples, samples_in_face, begin, end, limit, w == 1, result.levels[w - 1].ungraded);
+          w > 1 && limit <= flood_limit
+              ? grade_level_from_lists(samples, samples_in_face, sampler.disks(), begin, end, limit, info.ungraded)
+              : grade_level(mesh, adjacency, samples, samples_in_face, begin, end, limit, w == 1, info.ungraded);
       const double beta = w == 1 ? std::numeric_limits<double>::infinity() : limit;
       for (std::uint32_t s = begin; s < end; ++s) samples[s].beta = beta;
       graded.insert(graded.end(), order.begin(), order.end());
-      report_progress(options.progress, "grading", static_cast<double>(w) / n_levels);
+      grading += seconds_since(tg);
     }
+    result.seconds_grading = grading;
+    result.seconds_sampling = seconds_since(t0) - grading;
+  }
+  {
+    const auto t0 = Clock::now();
     result.samples.reserve(samples.size());
     for (std::uint32_t s : graded) result.samples.push_back(samples[s]);
-    result.seconds_grading = seconds_since(t0);
+    result.seconds_grading += seconds_since(t0);
   }
   (void)t_start;
   return result;

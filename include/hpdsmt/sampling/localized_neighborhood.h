@@ -51,10 +51,16 @@ class NeighborhoodQuery {
   const std::vector<std::pair<std::uint32_t, double>>& entry_radii(const Vec3& center, std::uint32_t start_face,
                                                                     double limit);
 
+  /// The entry radius of `target_face` alone (the flood stops there), +inf when it is not
+  /// below the limit. Equal to its value in entry_radii.
+  double entry_radius(const Vec3& center, std::uint32_t start_face, std::uint32_t target_face, double limit);
+
   [[nodiscard]] const TriangleMesh& mesh() const { return mesh_; }
 
  private:
   bool next_generation();
+  template <bool kToTarget>
+  double bottleneck_flood(const Vec3& center, std::uint32_t start_face, std::uint32_t target_face, double limit);
 
   const TriangleMesh& mesh_;
   std::shared_ptr<const FaceAdjacency> adjacency_;

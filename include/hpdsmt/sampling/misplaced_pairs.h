@@ -10,6 +10,8 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "hpdsmt/mesh/triangle_mesh.h"
@@ -24,5 +26,10 @@ struct MisplacedPairs {
 
 [[nodiscard]] MisplacedPairs count_misplaced_pairs(const TriangleMesh& mesh, const std::vector<SurfacePoint>& samples,
                                                    double alpha, double beta);
+
+/// The same for given candidates: the pairs (i < j, sorted) closer than alpha in space.
+[[nodiscard]] MisplacedPairs count_misplaced_pairs(
+    const TriangleMesh& mesh, const std::vector<SurfacePoint>& samples,
+    const std::vector<std::pair<std::uint32_t, std::uint32_t>>& candidates, double beta);
 
 }  // namespace hpdsmt
