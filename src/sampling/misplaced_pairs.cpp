@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 
 #include "hpdsmt/sampling/localized_neighborhood.h"
 #include "sampling/point_grid.h"
@@ -68,7 +69,17 @@ MisplacedPairs count_misplaced_pairs(const TriangleMesh& mesh, const std::vector
     }
     return it->second;
   };
-  const PointGrid near_beta(pos, 2.0 * beta);
+  // Other samples that may own points of a pair's shared faces: those in the 27 grid cells
+  // of size 2 beta around p. With few candidates, a scan of all samples finds the same set
+  // without building the grid.
+  const bool scan = candidates.size() <= 32;
+  std::unique_ptr<PointGrid> grid;
+  if (!scan) grid = std::make_unique<PointGrid>(pos, 2.0 * beta);
+  const double h = 2.0 * beta;
+  const auto cell = [h](const Vec3& x) {
+    return std::array<long, 3>{static_cast<long>(std::floor(x.x / h)), static_cast<long>(std::floor(x.y / h)),
+                               static_cast<long>(std::floor(x.z / h))};
+  };
   for (const auto& pair : candidates) {
     const std::uint32_t p = pair.first;  // plain names: lambdas below capture them
     const std::uint32_t q = pair.second;
@@ -79,9 +90,25 @@ MisplacedPairs count_misplaced_pairs(const TriangleMesh& mesh, const std::vector
     if (shared.empty()) continue;
     // Other samples that may own points of the shared faces.
     std::vector<std::uint32_t> others;
-    near_beta.for_each_near(pos[p], [&](std::uint32_t t) {
-      if (t != p && t != q) others.push_back(t);
-    });
+    if (scan) {
+      const auto cp = cell(pos[p]);
+      const auto key = [](long v) { return static_cast<std::uint64_t>(v) & 0x1fffffULL; };
+      for (std::uint32_t t = 0; t < pos.size(); ++t) {
+        if (t == p || t == q) continue;
+        const auto ct = cell(pos[t]);
+        // Same cells as the grid's (its keys wrap at 21 bits per axis).
+        bool near = true;
+        for (int k = 0; k < 3 && near; ++k) {
+          const std::uint64_t d = (key(ct[k]) - key(cp[k])) & 0x1fffffULL;
+          near = d <= 1 || d == 0x1fffffULL;
+        }
+        if (near) others.push_back(t);
+      }
+    } else {
+      grid->for_each_near(pos[p], [&](std::uint32_t t) {
+        if (t != p && t != q) others.push_back(t);
+      });
+    }
     std::sort(others.begin(), others.end());
     bool adjacent = false;
     for (std::uint32_t f : shared) {

@@ -14,6 +14,7 @@
 #include <unordered_map>
 
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include "hpdsmt/mesh/exceptions.h"
@@ -137,40 +138,71 @@ class LevelSampler {
     std::vector<double> cumulative;
     std::vector<Fragment> next;
     std::vector<Refined> refined;
+    std::vector<Dart> darts;
     while (!fragments.empty()) {
       // Dart throwing, area-weighted over the remaining fragments.
       cumulative.resize(fragments.size());
-      double total = 0.0;
       // Darts go only into fragments small against r: the voids of a level are thin rings
       // (about (1 - c) r wide) around the previous level's disks, so a dart in a large
       // fragment nearly always lands on covered ground; large fragments are split first.
+      // (Areas in parallel, summed in order.)
       const double small2 = 0.0625 * radius2_;
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, fragments.size(), 4096),
+                        [&](const tbb::blocked_range<std::size_t>& range) {
+                          for (std::size_t i = range.begin(); i < range.end(); ++i) {
+                            cumulative[i] = fragment_longest_edge2(fragments[i]) <= small2
+                                                ? fragment_area(fragments[i])
+                                                : -1.0;
+                          }
+                        });
+      double total = 0.0;
       std::size_t dart_fragments = 0;
-      for (std::size_t i = 0; i < fragments.size(); ++i) {
-        if (fragment_longest_edge2(fragments[i]) <= small2) {
-          total += fragment_area(fragments[i]);
+      for (double& c : cumulative) {
+        if (c >= 0.0) {
+          total += c;
           ++dart_fragments;
         }
-        cumulative[i] = total;
+        c = total;
       }
-      const std::size_t darts = total > 0.0 ? dart_fragments : 0;
-      for (std::size_t k = 0; k < darts; ++k) {
-        const double pick = rng.uniform() * total;
-        const std::size_t i = std::min<std::size_t>(
-            static_cast<std::size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), pick) -
-                                     cumulative.begin()),
-            fragments.size() - 1);
-        const Fragment& frag = fragments[i];
+      const std::size_t n_darts = total > 0.0 ? dart_fragments : 0;
+      // The darts of the round, drawn in order (three numbers each, whatever happens to
+      // them), ...
+      darts.resize(n_darts);
+      for (Dart& dart : darts) {
+        dart.pick = rng.uniform() * total;
         double r1 = rng.uniform();
         double r2 = rng.uniform();
         if (r1 + r2 > 1.0) {
           r1 = 1.0 - r1;
           r2 = 1.0 - r2;
         }
-        const double u = frag.u[0] + r1 * (frag.u[1] - frag.u[0]) + r2 * (frag.u[2] - frag.u[0]);
-        const double v = frag.v[0] + r1 * (frag.v[1] - frag.v[0]) + r2 * (frag.v[2] - frag.v[0]);
+        dart.r1 = r1;
+        dart.r2 = r2;
+      }
+      // ... placed, and those landing in a ball registered before the round rejected, in
+      // parallel (the balls only grow, so the sequential pass would reject them too), ...
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, darts.size(), 1024),
+                        [&](const tbb::blocked_range<std::size_t>& range) {
+                          for (std::size_t k = range.begin(); k < range.end(); ++k) {
+                            Dart& dart = darts[k];
+                            const std::size_t i = std::min<std::size_t>(
+                                static_cast<std::size_t>(
+                                    std::upper_bound(cumulative.begin(), cumulative.end(), dart.pick) -
+                                    cumulative.begin()),
+                                fragments.size() - 1);
+                            const Fragment& frag = fragments[i];
+                            dart.where.face = frag.face;
+                            dart.where.u = frag.u[0] + dart.r1 * (frag.u[1] - frag.u[0]) +
+                                           dart.r2 * (frag.u[2] - frag.u[0]);
+                            dart.where.v = frag.v[0] + dart.r1 * (frag.v[1] - frag.v[0]) +
+                                           dart.r2 * (frag.v[2] - frag.v[0]);
+                            dart.rejected = in_some_ball(dart.where);
+                          }
+                        });
+      // ... and the others tried in order.
+      for (const Dart& dart : darts) {
         ++info.darts;
-        if (!try_insert(SurfacePoint{frag.face, u, v}, level, info)) ++info.rejected_darts;
+        if (dart.rejected || !try_insert(dart.where, level, info)) ++info.rejected_darts;
       }
       // Void refinement: drop covered fragments, split the others. No sample is added
       // meanwhile, so the fragments are refined in parallel by fixed chunks kept in order.
@@ -208,6 +240,13 @@ class LevelSampler {
   }
 
  private:
+  struct Dart {
+    double pick;  // in [0, total area of the small fragments)
+    double r1, r2;
+    SurfacePoint where;
+    bool rejected;
+  };
+
   // What the refinement of one chunk of fragments produced.
   struct Refined {
     std::vector<Fragment> kept;
@@ -504,12 +543,19 @@ class LevelSampler {
     return true;
   }
 
+  // True when the point lies in a registered neighbourhood N_r.
+  bool in_some_ball(const SurfacePoint& where) const {
+    const Vec3 q = point(where.face, where.u, where.v);
+    for (const Ball& ball : disks_[where.face]) {
+      if (ball.enter < radius_ && squared_distance(ball.p, q) < radius2_) return true;
+    }
+    return false;
+  }
+
   bool try_insert(const SurfacePoint& where, std::uint32_t level, SamplingLevel& info) {
     const Vec3 q = point(where.face, where.u, where.v);
     // q must lie in no existing sample's neighbourhood ...
-    for (const Ball& ball : disks_[where.face]) {
-      if (ball.enter < radius_ && squared_distance(ball.p, q) < radius2_) return false;
-    }
+    if (in_some_ball(where)) return false;
     // ... and its own neighbourhood must hold no sample. The flood goes on to the flood
     // limit for the later levels and the grading; the faces of N_r(q) are those entered
     // below r, first in the list.
@@ -697,8 +743,8 @@ std::vector<std::uint32_t> grade_level_from_lists(std::vector<Sample>& samples,
 
 // Pairs of samples closer than alpha in space, kept from level to level: the pairs of P_w
 // closer than r_w are those of P_{w-1} closer than r_{w-1} that still are, and those with a
-// new sample, found in a grid of all samples whose cells are at least r_w (rebuilt when the
-// radius halves).
+// new sample, found in a grid of all samples whose cells are at least 2 r_w, so that the
+// ball B(p, r_w) meets about 2 x 2 x 2 cells (rebuilt when the radius halves).
 class ClosePairs {
  public:
   const std::vector<std::pair<std::uint32_t, std::uint32_t>>& update(const std::vector<Sample>& samples,
@@ -708,19 +754,23 @@ class ClosePairs {
     std::erase_if(pairs_, [&](const std::pair<std::uint32_t, std::uint32_t>& p) {
       return !(squared_distance(samples[p.first].position, samples[p.second].position) < alpha2);
     });
-    if (!(h_ > 0.0) || alpha < 0.5 * h_) {
-      h_ = alpha;
+    if (!(h_ > 0.0) || 4.0 * alpha < h_) {
+      h_ = 2.0 * alpha;
       cells_.clear();
       for (std::uint32_t i = 0; i < begin; ++i) cells_[key(samples[i].position)].push_back(i);
     }
     for (std::uint32_t j = begin; j < end; ++j) cells_[key(samples[j].position)].push_back(j);
     for (std::uint32_t j = begin; j < end; ++j) {
       const Vec3& pj = samples[j].position;
-      const auto c = cell(pj);
-      for (long dx = -1; dx <= 1; ++dx) {
-        for (long dy = -1; dy <= 1; ++dy) {
-          for (long dz = -1; dz <= 1; ++dz) {
-            const auto it = cells_.find(pack({c[0] + dx, c[1] + dy, c[2] + dz}));
+      // The cells from that of pj - alpha to that of pj + alpha: one or two per axis.
+      // (A hair wider, against the rounding of pj +- alpha.)
+      const double a = alpha * (1.0 + 1e-6);
+      const auto lo = cell(pj - Vec3{a, a, a});
+      const auto hi = cell(pj + Vec3{a, a, a});
+      for (long x = lo[0]; x <= hi[0]; ++x) {
+        for (long y = lo[1]; y <= hi[1]; ++y) {
+          for (long z = lo[2]; z <= hi[2]; ++z) {
+            const auto it = cells_.find(pack({x, y, z}));
             if (it == cells_.end()) continue;
             for (std::uint32_t i : it->second) {
               if (i < j && squared_distance(samples[i].position, pj) < alpha2) pairs_.emplace_back(i, j);
