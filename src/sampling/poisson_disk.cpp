@@ -75,10 +75,11 @@ class LevelSampler {
         geometry_(geometry),
         options_(options),
         adjacency_(std::make_shared<const FaceAdjacency>(mesh)),
-        query_(mesh, adjacency_),
         queries_([this] { return NeighborhoodQuery(mesh_, adjacency_); }),
         disks_(mesh.n_faces()),
-        bound_(mesh.n_faces(), kInf) {}
+        bound_(mesh.n_faces(), kInf) {
+    for (const FaceGeometry& g : geometry_) total_area_ += g.area;
+  }
 
   [[nodiscard]] const std::shared_ptr<const FaceAdjacency>& adjacency() const { return adjacency_; }
   /// Per face, the registered neighbourhoods with entry radius below the current level's
@@ -139,6 +140,12 @@ class LevelSampler {
     std::vector<Fragment> next;
     std::vector<Refined> refined;
     std::vector<Dart> darts;
+    std::vector<std::uint32_t> batch;
+    // Darts per flood batch: about 16k faces of speculative flooding.
+    const double faces_per_flood =
+        std::max(1.0, 3.14159 * flood_limit * flood_limit / (total_area_ / static_cast<double>(nf)));
+    const auto flood_batch =
+        static_cast<std::size_t>(std::clamp(16384.0 / faces_per_flood, 1.0, 256.0));
     while (!fragments.empty()) {
       // Dart throwing, area-weighted over the remaining fragments.
       cumulative.resize(fragments.size());
@@ -199,10 +206,25 @@ class LevelSampler {
                             dart.rejected = in_some_ball(dart.where);
                           }
                         });
-      // ... and the others tried in order.
-      for (const Dart& dart : darts) {
-        ++info.darts;
-        if (dart.rejected || !try_insert(dart.where, level, info)) ++info.rejected_darts;
+      // ... and the others tried in order, in batches whose floods run in parallel ahead
+      // (a flood depends on the mesh only). A batch takes the next darts that are in no
+      // ball now; its size keeps the speculative flood work small when the floods are large.
+      for (std::size_t k = 0; k < darts.size();) {
+        batch.clear();
+        std::size_t j = k;
+        for (; j < darts.size() && batch.size() < flood_batch; ++j) {
+          if (!darts[j].rejected && !in_some_ball(darts[j].where)) batch.push_back(static_cast<std::uint32_t>(j));
+        }
+        flood_batch_of(darts, batch);
+        for (std::size_t b = 0; k < j; ++k) {
+          ++info.darts;
+          if (b < batch.size() && batch[b] == k) {
+            if (!try_insert(darts[k].where, floods_[b], level, info)) ++info.rejected_darts;
+            ++b;
+          } else {
+            ++info.rejected_darts;
+          }
+        }
       }
       // Void refinement: drop covered fragments, split the others. No sample is added
       // meanwhile, so the fragments are refined in parallel by fixed chunks kept in order.
@@ -246,6 +268,26 @@ class LevelSampler {
     SurfacePoint where;
     bool rejected;
   };
+
+  // The entry radii up to the flood limit of the darts batch[b] into floods_[b].
+  template <class Darts>
+  void flood_batch_of(const Darts& darts, const std::vector<std::uint32_t>& batch) {
+    if (floods_.size() < batch.size()) floods_.resize(batch.size());
+    const auto flood = [&](std::size_t b, NeighborhoodQuery& query) {
+      const SurfacePoint& where = darts[batch[b]].where;
+      const auto& reach = query.entry_radii(point(where.face, where.u, where.v), where.face, flood_limit_);
+      floods_[b].assign(reach.begin(), reach.end());
+    };
+    if (batch.size() <= 1) {
+      for (std::size_t b = 0; b < batch.size(); ++b) flood(b, queries_.local());
+      return;
+    }
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, batch.size(), 8),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        NeighborhoodQuery& query = queries_.local();
+                        for (std::size_t b = range.begin(); b < range.end(); ++b) flood(b, query);
+                      });
+  }
 
   // What the refinement of one chunk of fragments produced.
   struct Refined {
@@ -552,14 +594,15 @@ class LevelSampler {
     return false;
   }
 
-  bool try_insert(const SurfacePoint& where, std::uint32_t level, SamplingLevel& info) {
+  // `reach`: the entry radii of the point's neighbourhood up to the flood limit (for the
+  // later levels and the grading), as entry_radii gives them.
+  bool try_insert(const SurfacePoint& where, std::span<const std::pair<std::uint32_t, double>> reach,
+                  std::uint32_t level, SamplingLevel& info) {
     const Vec3 q = point(where.face, where.u, where.v);
     // q must lie in no existing sample's neighbourhood ...
     if (in_some_ball(where)) return false;
-    // ... and its own neighbourhood must hold no sample. The flood goes on to the flood
-    // limit for the later levels and the grading; the faces of N_r(q) are those entered
-    // below r, first in the list.
-    const std::vector<std::pair<std::uint32_t, double>>& reach = query_.entry_radii(q, where.face, flood_limit_);
+    // ... and its own neighbourhood must hold no sample: the faces of N_r(q) are those
+    // entered below r, first in the list.
     for (const auto& [g, enter] : reach) {
       if (!(enter < radius_)) break;
       for (std::uint32_t s : samples_in_face_[g]) {
@@ -588,9 +631,10 @@ class LevelSampler {
   const std::vector<FaceGeometry>& geometry_;
   const SamplingOptions& options_;
   std::shared_ptr<const FaceAdjacency> adjacency_;
-  NeighborhoodQuery query_;
   tbb::enumerable_thread_specific<NeighborhoodQuery> queries_;
   std::vector<std::vector<Ball>> disks_;
+  std::vector<std::vector<std::pair<std::uint32_t, double>>> floods_;  // of a dart batch
+  double total_area_ = 0.0;
   // Per face, an upper bound on the localized distance from its points to the nearest
   // sample, from the last coverage test of the whole face (+inf: unknown).
   std::vector<double> bound_;
