@@ -386,6 +386,15 @@ class LevelSampler {
   // from its points to the nearest sample, max(enter, |x - centre|) over the ball of a point
   // x's cell (its clipped polygon's vertices bound |x - centre|, the polygon being convex),
   // or over the best single ball holding the corners. It stays valid as samples are added.
+  static constexpr std::size_t max_vertices = 40;
+  struct ClipScratch {
+    std::array<Vec3, max_vertices> balls;
+    std::array<double, max_vertices> enters;
+    std::array<Vec3, max_vertices> poly;
+    std::array<Vec3, max_vertices> clipped;
+    std::array<std::pair<double, std::uint32_t>, max_vertices> order;
+  };
+
   // `all_balls` holds at least the balls of the face's list that meet the fragment.
   bool covered(const Fragment& f, std::span<const Ball> all_balls, double* bound = nullptr) const {
     const Vec3 c0 = point(f.face, f.u[0], f.v[0]);
@@ -427,9 +436,11 @@ class LevelSampler {
         std::sqrt(std::max({squared_distance(mid, c0), squared_distance(mid, c1), squared_distance(mid, c2)}));
     const double reach = (radius_ + big_r) * (1.0 + 1e-9);
     const double reach2 = reach * reach;
-    constexpr std::size_t max_vertices = 40;
-    std::array<Vec3, max_vertices> balls;
-    std::array<double, max_vertices> enters;
+    // Per-thread scratch arrays: Vec3 zero-initializes, and these would be cleared on
+    // every call otherwise.
+    thread_local ClipScratch scratch;
+    std::array<Vec3, max_vertices>& balls = scratch.balls;
+    std::array<double, max_vertices>& enters = scratch.enters;
     std::size_t n_balls = 0;
     bool held_m = false;
     for (const Ball& ball : all_balls) {
@@ -457,9 +468,9 @@ class LevelSampler {
       }
       if (!(h01 && h12 && h20)) return false;
     }
-    std::array<Vec3, max_vertices> poly;
-    std::array<Vec3, max_vertices> clipped;
-    std::array<std::pair<double, std::uint32_t>, max_vertices> order;
+    std::array<Vec3, max_vertices>& poly = scratch.poly;
+    std::array<Vec3, max_vertices>& clipped = scratch.clipped;
+    std::array<std::pair<double, std::uint32_t>, max_vertices>& order = scratch.order;
     double worst = 0.0;  // largest squared distance from a cell's vertex to its centre
     double worst_enter = 0.0;
     for (std::size_t bi = 0; bi < n_balls; ++bi) {
