@@ -16,6 +16,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "hpdsmt/mesh/exceptions.h"
 #include "hpdsmt/sampling/local_feature_size.h"
@@ -64,6 +65,50 @@ struct FaceGeometry {
   double area;
 };
 
+// The samples in a uniform grid whose cells are at least 2 r, so that B(x, r) meets about
+// 2 x 2 x 2 cells; rebuilt with cells 2 r when the radius falls below a quarter of the cell.
+class SampleGrid {
+ public:
+  void prepare(const std::vector<Vec3>& positions, double radius) {
+    if (h_ > 0.0 && 4.0 * radius >= h_) return;
+    h_ = 2.0 * radius;
+    cells_.clear();
+    for (std::uint32_t i = 0; i < positions.size(); ++i) insert(i, positions[i]);
+  }
+  void insert(std::uint32_t id, const Vec3& p) { cells_[pack(cell(p))].push_back(id); }
+  /// True when some sample is closer than r to x (r at most half the cell size).
+  [[nodiscard]] bool any_within(const Vec3& x, double r, const std::vector<Vec3>& positions) const {
+    const double r2 = r * r;
+    const double a = r * (1.0 + 1e-6);  // a hair wider, against the rounding of x +- r
+    const auto lo = cell(x - Vec3{a, a, a});
+    const auto hi = cell(x + Vec3{a, a, a});
+    for (long i = lo[0]; i <= hi[0]; ++i) {
+      for (long j = lo[1]; j <= hi[1]; ++j) {
+        for (long k = lo[2]; k <= hi[2]; ++k) {
+          const auto it = cells_.find(pack({i, j, k}));
+          if (it == cells_.end()) continue;
+          for (std::uint32_t s : it->second) {
+            if (squared_distance(positions[s], x) < r2) return true;
+          }
+        }
+      }
+    }
+    return false;
+  }
+
+ private:
+  [[nodiscard]] std::array<long, 3> cell(const Vec3& p) const {
+    return {static_cast<long>(std::floor(p.x / h_)), static_cast<long>(std::floor(p.y / h_)),
+            static_cast<long>(std::floor(p.z / h_))};
+  }
+  static std::uint64_t pack(const std::array<long, 3>& c) {
+    const auto u = [](long v) { return static_cast<std::uint64_t>(v) & 0x1fffffULL; };
+    return (u(c[0]) << 42) | (u(c[1]) << 21) | u(c[2]);
+  }
+  double h_ = 0.0;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
+};
+
 class LevelSampler {
  public:
   LevelSampler(const TriangleMesh& mesh, std::vector<Sample>& samples,
@@ -98,6 +143,7 @@ class LevelSampler {
     flood_limit_ = flood_limit;
     blocked_cover_ = 0.0;
     Random rng(options_.seed, level);
+    grid_.prepare(pos_, radius);
 
     const std::uint32_t nf = mesh_.n_faces();
     constexpr std::uint32_t chunk = 4096;
@@ -141,11 +187,14 @@ class LevelSampler {
     std::vector<Refined> refined;
     std::vector<Dart> darts;
     std::vector<std::uint32_t> batch;
-    // Darts per flood batch: about 16k faces of speculative flooding.
+    // Darts per flood batch: about 16k faces of speculative flooding, and at least one
+    // per thread (a flood wasted on a dart that an earlier one of the batch rejects then
+    // costs a thread that would wait anyway). The batches do not change the result.
     const double faces_per_flood =
         std::max(1.0, 3.14159 * flood_limit * flood_limit / (total_area_ / static_cast<double>(nf)));
+    const double threads = tbb::this_task_arena::max_concurrency();
     const auto flood_batch =
-        static_cast<std::size_t>(std::clamp(16384.0 / faces_per_flood, 1.0, 256.0));
+        static_cast<std::size_t>(std::clamp(16384.0 / faces_per_flood, std::min(threads, 256.0), 256.0));
     while (!fragments.empty()) {
       // Dart throwing, area-weighted over the remaining fragments.
       cumulative.resize(fragments.size());
@@ -282,7 +331,7 @@ class LevelSampler {
       for (std::size_t b = 0; b < batch.size(); ++b) flood(b, queries_.local());
       return;
     }
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, batch.size(), 8),
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, batch.size(), 1),
                       [&](const tbb::blocked_range<std::size_t>& range) {
                         NeighborhoodQuery& query = queries_.local();
                         for (std::size_t b = range.begin(); b < range.end(); ++b) flood(b, query);
@@ -538,6 +587,8 @@ class LevelSampler {
 
   // A sample inside N_r(x), or invalid when x could take a sample.
   std::uint32_t blocking_sample(std::uint32_t face, const Vec3& x, NeighborhoodQuery& query) const {
+    // N_r(x) lies in the ball B(x, r): without a sample there, no flood is needed.
+    if (!grid_.any_within(x, radius_, pos_)) return Vertex::invalid_index;
     for (std::uint32_t g : query.faces_within(x, face, radius_)) {
       for (std::uint32_t s : samples_in_face_[g]) {
         if (squared_distance(samples_[s].position, x) < radius2_) return s;
@@ -631,6 +682,7 @@ class LevelSampler {
     smp.radius = radius_;
     samples_.push_back(smp);
     pos_.push_back(q);
+    grid_.insert(id, q);
     samples_in_face_[where.face].push_back(id);
     for (const auto& [g, enter] : reach) disks_[g].push_back({q, enter, id});
     return true;
@@ -650,6 +702,7 @@ class LevelSampler {
   // sample, from the last coverage test of the whole face (+inf: unknown).
   std::vector<double> bound_;
   std::vector<Vec3> pos_;  // samples_[s].position, contiguous
+  SampleGrid grid_;       // of pos_
   double radius_ = 0.0;
   double radius2_ = 0.0;
   double flood_limit_ = 0.0;
