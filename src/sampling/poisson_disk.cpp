@@ -441,6 +441,9 @@ class LevelSampler {
     std::array<double, max_vertices> enters;
     std::array<Vec3, max_vertices> poly;
     std::array<Vec3, max_vertices> clipped;
+    std::array<double, max_vertices> dist2;
+    std::array<double, max_vertices> clipped_dist2;
+    std::array<double, max_vertices> side;
     std::array<std::pair<double, std::uint32_t>, max_vertices> order;
   };
 
@@ -517,8 +520,6 @@ class LevelSampler {
       }
       if (!(h01 && h12 && h20)) return false;
     }
-    std::array<Vec3, max_vertices>& poly = scratch.poly;
-    std::array<Vec3, max_vertices>& clipped = scratch.clipped;
     std::array<std::pair<double, std::uint32_t>, max_vertices>& order = scratch.order;
     double worst = 0.0;  // largest squared distance from a cell's vertex to its centre
     double worst_enter = 0.0;
@@ -532,45 +533,64 @@ class LevelSampler {
         order[n_order++] = {squared_distance(balls[bj], xi), static_cast<std::uint32_t>(bj)};
       }
       std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n_order));
+      // The polygon, with each vertex's squared distance to xi and signed distance to
+      // the current bisector, in two buffers swapped after each cut.
+      Vec3* poly = scratch.poly.data();
+      Vec3* clipped = scratch.clipped.data();
+      double* dist2 = scratch.dist2.data();
+      double* clipped_dist2 = scratch.clipped_dist2.data();
+      double* side = scratch.side.data();
       std::size_t n = 3;
       poly[0] = c0;
       poly[1] = c1;
       poly[2] = c2;
+      std::size_t outside = 0;  // vertices not in ball i
+      for (std::size_t k = 0; k < 3; ++k) {
+        dist2[k] = squared_distance(poly[k], xi);
+        outside += dist2[k] < radius2_ ? 0 : 1;
+      }
       bool inside = false;
       for (std::size_t oj = 0; oj < n_order && n > 0; ++oj) {
         const Vec3& xj = balls[order[oj].second];
         // Keep |x - xi|^2 <= |x - xj|^2, i.e. 2 x.(xj - xi) <= |xj|^2 - |xi|^2.
         const Vec3 normal = (xj - xi) * 2.0;
         const double offset = squared_norm(xj) - squared_norm(xi);
-        std::size_t m = 0;
         bool cut = false;
         for (std::size_t k = 0; k < n; ++k) {
-          const Vec3& a = poly[k];
-          const Vec3& b = poly[(k + 1) % n];
-          const double da = dot(a, normal) - offset;
-          const double db = dot(b, normal) - offset;
-          if (da <= 0.0) {
-            clipped[m++] = a;
-          } else {
-            cut = true;
-          }
-          if ((da < 0.0 && db > 0.0) || (da > 0.0 && db < 0.0)) clipped[m++] = a + (b - a) * (da / (da - db));
+          side[k] = dot(poly[k], normal) - offset;
+          cut = cut || side[k] > 0.0;
         }
         if (!cut) continue;  // the polygon is unchanged
+        std::size_t m = 0;
+        outside = 0;
+        for (std::size_t k = 0; k < n; ++k) {
+          const std::size_t k1 = k + 1 == n ? 0 : k + 1;
+          const double da = side[k];
+          const double db = side[k1];
+          if (da <= 0.0) {
+            clipped_dist2[m] = dist2[k];
+            outside += dist2[k] < radius2_ ? 0 : 1;
+            clipped[m++] = poly[k];
+          }
+          if ((da < 0.0 && db > 0.0) || (da > 0.0 && db < 0.0)) {
+            const Vec3& a = poly[k];
+            const Vec3& b = poly[k1];
+            clipped[m] = a + (b - a) * (da / (da - db));
+            clipped_dist2[m] = squared_distance(clipped[m], xi);
+            outside += clipped_dist2[m] < radius2_ ? 0 : 1;
+            ++m;
+          }
+        }
         n = m;
-        std::copy_n(clipped.begin(), n, poly.begin());
-        inside = true;
-        for (std::size_t k = 0; k < n && inside; ++k) inside = squared_distance(poly[k], xi) < radius2_;
+        std::swap(poly, clipped);
+        std::swap(dist2, clipped_dist2);
+        inside = outside == 0;
         if (inside) break;  // further clipping keeps it inside ball i
       }
-      if (!inside) {
-        for (std::size_t k = 0; k < n; ++k) {
-          if (!(squared_distance(poly[k], xi) < radius2_)) return false;
-        }
-      }
+      if (!inside && outside > 0 && n > 0) return false;
       if (bound != nullptr && n > 0) {
         // The polygon (the cell, or a part of the triangle holding it) lies in ball i.
-        for (std::size_t k = 0; k < n; ++k) worst = std::max(worst, squared_distance(poly[k], xi));
+        for (std::size_t k = 0; k < n; ++k) worst = std::max(worst, dist2[k]);
         worst_enter = std::max(worst_enter, enters[bi]);
       }
     }
