@@ -629,8 +629,10 @@ class LevelSampler {
   bool blocked(const Fragment& f, bool at_depth_limit, NeighborhoodQuery& query, double& cover) const {
     const double cu = (f.u[0] + f.u[1] + f.u[2]) / 3.0;
     const double cv = (f.v[0] + f.v[1] + f.v[2]) / 3.0;
+    // The centre first: in a void it is the likeliest free probe, which ends the test (the
+    // outcome and the bound do not depend on the order).
     const std::array<std::pair<double, double>, 4> probes = {
-        {{f.u[0], f.v[0]}, {f.u[1], f.v[1]}, {f.u[2], f.v[2]}, {cu, cv}}};
+        {{cu, cv}, {f.u[0], f.v[0]}, {f.u[1], f.v[1]}, {f.u[2], f.v[2]}}};
     std::array<std::uint32_t, 8> candidates{};
     std::size_t n_candidates = 0;
     bool asymmetric = false;
