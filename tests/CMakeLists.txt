@@ -20,7 +20,7 @@ foreach(stage ${HPDSMT_TEST_STAGES})
       set(target hpdsmt_${stage}_tests)
       add_executable(${target} ${stage_sources})
       target_link_libraries(${target} PRIVATE hpdsmt::hpdsmt hpdsmt_test_support GTest::gtest GTest::gtest_main
-                            CGAL::CGAL Eigen3::Eigen nlohmann_json::nlohmann_json hpdsmt_warnings)
+                            CGAL::CGAL Eigen3::Eigen TBB::tbb nlohmann_json::nlohmann_json hpdsmt_warnings)
       if(stage STREQUAL "cli")
         add_dependencies(${target} hpdsmt_cli)
       endif()

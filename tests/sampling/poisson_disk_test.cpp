@@ -3,6 +3,7 @@
 #include "hpdsmt/sampling/poisson_disk.h"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <cmath>
 #include <limits>
@@ -205,6 +206,39 @@ TEST(PoissonDisk, DeterministicForASeed) {
   opt.seed = 6;
   const SamplingResult c = sample_hierarchy(mesh, opt);
   EXPECT_FALSE(c.samples.size() == a.samples.size() && c.samples.back().position == a.samples.back().position);
+}
+
+// The sampler runs its floods, coverage tests and grading in parallel by fixed chunks merged
+// in order: the result must not depend on the number of threads.
+TEST(PoissonDisk, IndependentOfTheThreadCount) {
+  HPDSMT_REQUIRE_DATA(path, "kitten.off");
+  const TriangleMesh mesh = load_closed_surface(path).mesh;
+  const SamplingResult many = sample_hierarchy(mesh);
+  SamplingResult one;
+  {
+    const tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
+    one = sample_hierarchy(mesh);
+  }
+  ASSERT_EQ(one.samples.size(), many.samples.size());
+  for (std::size_t i = 0; i < one.samples.size(); ++i) {
+    const Sample& a = one.samples[i];
+    const Sample& b = many.samples[i];
+    ASSERT_EQ(a.where.face, b.where.face) << "sample " << i;
+    EXPECT_EQ(a.where.u, b.where.u);
+    EXPECT_EQ(a.where.v, b.where.v);
+    EXPECT_EQ(a.level, b.level);
+    EXPECT_EQ(a.alpha, b.alpha);
+    EXPECT_EQ(a.beta, b.beta);
+  }
+  ASSERT_EQ(one.levels.size(), many.levels.size());
+  for (std::size_t w = 0; w < one.levels.size(); ++w) {
+    EXPECT_EQ(one.levels[w].darts, many.levels[w].darts);
+    EXPECT_EQ(one.levels[w].fragments, many.levels[w].fragments);
+    EXPECT_EQ(one.levels[w].covering_radius, many.levels[w].covering_radius);
+    EXPECT_EQ(one.levels[w].blocked_fragments, many.levels[w].blocked_fragments);
+    EXPECT_EQ(one.levels[w].close_pairs, many.levels[w].close_pairs);
+    EXPECT_EQ(one.levels[w].misplaced_pairs, many.levels[w].misplaced_pairs);
+  }
 }
 
 TEST(PoissonDisk, RefusesARadiusOverBudgetAndOpenMeshes) {
