@@ -16,6 +16,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 #include <tbb/task_arena.h>
 
 #include "hpdsmt/mesh/exceptions.h"
@@ -744,7 +745,9 @@ std::vector<std::uint32_t> order_by_conflicts(std::vector<Conflict>& conflicts, 
                                               std::uint32_t begin, std::uint32_t end, double limit, bool coarsest,
                                               std::size_t& ungraded) {
   const auto is_new = [&](std::uint32_t s) { return s >= begin && s < end; };
-  std::sort(conflicts.begin(), conflicts.end(), [](const Conflict& x, const Conflict& y) {
+  // The order compares every field, so equal conflicts are indistinguishable and any sort
+  // (here a parallel one) gives the same sequence.
+  tbb::parallel_sort(conflicts.begin(), conflicts.end(), [](const Conflict& x, const Conflict& y) {
     return std::tie(x.d, x.victim, x.keeper) < std::tie(y.d, y.victim, y.keeper);
   });
   std::vector<char> removed(end - begin, 0);
