@@ -377,14 +377,14 @@ class LevelSampler {
     const std::span<const Ball> near(out.near);
     if (frag.checked != all_balls.size() && covered(frag, near)) return;
     if (static_cast<int>(frag.depth) >= options_.max_fragment_depth) {
-      if (blocked(frag, true, query, out.cover)) {
+      if (blocked(frag, near, true, query, out.cover)) {
         ++out.blocked;
       } else {
         ++out.unresolved;
       }
       return;
     }
-    if (frag.depth >= 2 && blocked(frag, false, query, out.cover)) {
+    if (frag.depth >= 2 && blocked(frag, near, false, query, out.cover)) {
       ++out.blocked;
       ++out.asymmetric;
       return;
@@ -599,8 +599,9 @@ class LevelSampler {
     return true;
   }
 
-  std::uint32_t disk_holding(std::uint32_t face, const Vec3& x) const {
-    for (const Ball& ball : disks_[face]) {
+  // The first of `balls` (in sample order) whose N_r holds x, a point of their face.
+  std::uint32_t disk_holding(std::span<const Ball> balls, const Vec3& x) const {
+    for (const Ball& ball : balls) {
       if (ball.enter < radius_ && squared_distance(ball.p, x) < radius2_) return ball.id;
     }
     return Vertex::invalid_index;
@@ -627,7 +628,10 @@ class LevelSampler {
   // localized distance max(enter_t(face), |t - x|) <= max(enter_t(face), max over corners
   // |t - corner|), the distance being convex; the best candidate gives the bound. It is the
   // beta that the next level's graded prefixes get.
-  bool blocked(const Fragment& f, bool at_depth_limit, NeighborhoodQuery& query, double& cover) const {
+  // `near`: the balls of the face's list meeting the fragment, in list order (a ball holding
+  // a probe, a point of the fragment, is one of them).
+  bool blocked(const Fragment& f, std::span<const Ball> near, bool at_depth_limit, NeighborhoodQuery& query,
+               double& cover) const {
     const double cu = (f.u[0] + f.u[1] + f.u[2]) / 3.0;
     const double cv = (f.v[0] + f.v[1] + f.v[2]) / 3.0;
     // The centre first: in a void it is the likeliest free probe, which ends the test (the
@@ -639,7 +643,7 @@ class LevelSampler {
     bool asymmetric = false;
     for (const auto& [u, v] : probes) {
       const Vec3 x = point(f.face, u, v);
-      const std::uint32_t holder = disk_holding(f.face, x);
+      const std::uint32_t holder = disk_holding(near, x);
       if (holder != Vertex::invalid_index) {
         candidates[n_candidates++] = holder;
         continue;
