@@ -432,3 +432,32 @@ TEST(Cli, ExtractRefusesBrokenModelsAndBadOptions) {
   EXPECT_FALSE(std::filesystem::exists(dir / "out.stl"));
   expect_no_temporaries(dir);
 }
+
+TEST(Cli, ParamWritesEveryOutputAndRefusesAnotherInput) {
+  const auto& model = trefoil_model();
+  const auto dir = hpdsmt::test::scratch_dir("cli_param");
+  const auto prefix = dir / "trefoil";
+  RunResult r = run("param " + quoted(model) + " --input " + quoted(default_mesh) + " -o " + quoted(prefix) +
+                    " --remesh 2 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto report = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(report.is_object()) << r.out;
+  for (const char* ext : {".base.off", ".map.ply", ".edges.obj", ".charts.ply", ".remesh.off"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / (std::string("trefoil") + ext))) << ext;
+  }
+  r = run("info " + quoted(dir / "trefoil.base.off") + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["genus"].get<long long>(), 1);  // the trefoil is a torus
+
+  // The MT of the trefoil with another mesh as --input: refused, nothing written.
+  const auto other = dir / "tetra.off";
+  write_file(other, "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n");
+  const auto bad = dir / "bad";
+  r = run("param " + quoted(model) + " --input " + quoted(other) + " -o " + quoted(bad));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("tetra.off"), std::string::npos) << r.err;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    EXPECT_EQ(entry.path().filename().string().rfind("bad", 0), std::string::npos) << entry.path();
+  }
+  expect_no_temporaries(dir);
+}
