@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hpdsmt/mt/restricted_delaunay.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
@@ -114,8 +117,14 @@ RestrictedDelaunayResult restricted_delaunay(const TriangleMesh& surface, const 
       centers.push_back(circumcenter(q, to_exact));
     }
 
-    std::vector<Triangle>& out = result.triangulation.triangles;
-    for (const Delaunay::Facet& facet : dt.finite_facets()) {
+    // The dual edges are tested in parallel (the tree and the triangulation are only read),
+    // each facet's outcome in its own slot, then gathered in facet order.
+    std::vector<Delaunay::Facet> facets(dt.finite_facets_begin(), dt.finite_facets_end());
+    enum : std::uint8_t { missed = 0, degenerate = 1, restricted = 2 };
+    std::vector<std::uint8_t> status(facets.size(), missed);
+    std::vector<Triangle> oriented(facets.size());
+    const auto test_facet = [&](std::size_t i) {
+      const Delaunay::Facet& facet = facets[i];
       // Make `cell` finite; `other` is the cell on the other side (maybe infinite).
       Delaunay::Cell_handle cell = facet.first;
       int opposite = facet.second;
@@ -134,20 +143,19 @@ RestrictedDelaunayResult restricted_delaunay(const TriangleMesh& surface, const 
         ++m;
       }
       const Point apex = cell->vertex(opposite)->point();
-      ++result.dual_edges_tested;
 
       // The dual edge as a ray (source, direction); for a segment also its end.
       Vec3 source = centers[cell->info()];
       Vec3 direction;
-      bool segment = !dt.is_infinite(other);
+      const bool segment = !dt.is_infinite(other);
       Vec3 end;
       if (segment) {
         end = centers[other->info()];
         if (lex_less(end, source)) std::swap(source, end);  // order-free choice of the first end
         direction = end - source;
         if (!(squared_norm(direction) > 0.0)) {
-          ++result.degenerate_dual_edges;
-          continue;
+          status[i] = degenerate;
+          return;
         }
       } else {
         // Away from the finite cell: exact side test on the facet's plane.
@@ -157,8 +165,7 @@ RestrictedDelaunayResult restricted_delaunay(const TriangleMesh& surface, const 
       const Kernel::Ray_3 ray(to_point(source), Kernel::Vector_3(direction.x, direction.y, direction.z));
       const bool hit = segment ? tree.do_intersect(Kernel::Segment_3(to_point(source), to_point(end)))
                                : tree.do_intersect(ray);
-      if (!hit) continue;
-      ++result.restricted_triangles;
+      if (!hit) return;
 
       // The first surface triangle along the dual edge (for a segment the first along the
       // ray through it lies on the segment, since the segment meets the surface).
@@ -172,7 +179,20 @@ RestrictedDelaunayResult restricted_delaunay(const TriangleMesh& surface, const 
       const Vec3 a = to_vec3(corner[0]);
       const Vec3 normal = cross(to_vec3(corner[1]) - a, to_vec3(corner[2]) - a);
       if (dot(normal, surface_normal) < 0.0) std::swap(tri[1], tri[2]);
-      out.push_back(canonical_rotation(tri));
+      oriented[i] = canonical_rotation(tri);
+      status[i] = restricted;
+    };
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, facets.size(), 1024),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t i = r.begin(); i != r.end(); ++i) test_facet(i);
+                      });
+    std::vector<Triangle>& out = result.triangulation.triangles;
+    result.dual_edges_tested = facets.size();
+    for (std::size_t i = 0; i < facets.size(); ++i) {
+      if (status[i] == degenerate) ++result.degenerate_dual_edges;
+      if (status[i] != restricted) continue;
+      ++result.restricted_triangles;
+      out.push_back(oriented[i]);
     }
     std::sort(out.begin(), out.end(), [](const Triangle& x, const Triangle& y) {
       const Triangle sx = sorted_triple(x);
