@@ -291,10 +291,11 @@ TEST(Cli, BuildWritesAValidatedMtAndRefusesOpenMeshes) {
 
 namespace {
 
-// The MT of the default mesh, built once for the extract tests.
+// The MT of the default mesh, built once per test process for the extract and param tests
+// (ctest runs the tests as parallel processes: the pid keeps their models apart).
 const std::filesystem::path& trefoil_model() {
   static const std::filesystem::path model = [] {
-    const auto dir = hpdsmt::test::scratch_dir("cli_extract_model");
+    const auto dir = hpdsmt::test::scratch_dir("cli_extract_model_" + std::to_string(getpid()));
     const auto file = dir / "trefoil.hmt";
     const RunResult r = run("build " + quoted(default_mesh) + " -o " + quoted(file) + " -q");
     EXPECT_EQ(r.exit_code, 0) << r.err;
