@@ -62,6 +62,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "hpdsmt/util/memory.h"
 #include "hpdsmt/io/load_surface.h"
 #include "hpdsmt/metrics/triangle_quality.h"
 #include "hpdsmt/mt/build_mt.h"
@@ -114,24 +115,18 @@ std::map<std::string, double>& hpdsmt_cpu() {
 
 // -- memory -------------------------------------------------------------------------------
 
+// Resident sizes through the library's readings (util/memory.h), in MB.
 double status_mb(const char* field) {
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  const std::string key = std::string(field) + ":";
-  while (std::getline(in, line)) {
-    if (line.rfind(key, 0) == 0) return std::stod(line.substr(key.size())) / 1024.0;  // kB
-  }
-  return 0.0;
+  const std::size_t bytes = std::string(field) == "VmHWM" ? hpdsmt::peak_rss_bytes() : hpdsmt::current_rss_bytes();
+  return static_cast<double>(bytes) / (1024.0 * 1024.0);
 }
 
+// Returns the heap's free pages to the system first, so the peak starts from what is in use.
 bool reset_peak_rss() {
 #if defined(__GLIBC__)
   malloc_trim(0);
 #endif
-  std::ofstream out("/proc/self/clear_refs");
-  out << "5";
-  out.flush();
-  return static_cast<bool>(out);
+  return hpdsmt::reset_peak_rss();
 }
 
 double cpu_seconds() {

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "euclidean_dart_throwing.h"
+#include "hpdsmt/util/memory.h"
 #include "hpdsmt/io/load_surface.h"
 #include "hpdsmt/sampling/local_feature_size.h"
 #include "hpdsmt/sampling/poisson_disk.h"
@@ -51,21 +52,18 @@ fs::path data_file(const char* name) {
   return fs::path(HPDSMT_DATA_DIR) / name;
 }
 
+// Resident sizes through the library's readings (util/memory.h), in MB.
 double status_mb(const char* field) {
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  const std::string key = std::string(field) + ":";
-  while (std::getline(in, line)) {
-    if (line.rfind(key, 0) == 0) return std::stod(line.substr(key.size())) / 1024.0;  // kB
-  }
-  return 0.0;
+  const std::size_t bytes = std::string(field) == "VmHWM" ? hpdsmt::peak_rss_bytes() : hpdsmt::current_rss_bytes();
+  return static_cast<double>(bytes) / (1024.0 * 1024.0);
 }
 
+// Returns the heap's free pages to the system first, so the peak starts from what is in use.
 void reset_peak_rss() {
 #if defined(__GLIBC__)
   malloc_trim(0);
 #endif
-  std::ofstream("/proc/self/clear_refs") << "5";
+  (void)hpdsmt::reset_peak_rss();
 }
 
 double surface_area(const TriangleMesh& mesh) {
