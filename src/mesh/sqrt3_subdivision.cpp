@@ -67,6 +67,10 @@ Sqrt3Result refine_faces(TriangleMesh& mesh, const std::vector<Face>& faces,
 }  // namespace
 
 Sqrt3Result sqrt3_subdivide(TriangleMesh& mesh) {
+  // V -> V + F, E -> E + 3F, F -> 3F: one allocation per array. (Not in sqrt3_refine: an
+  // exact reserve per small patch would reallocate every time.)
+  mesh.reserve(mesh.n_vertices() + mesh.n_faces(), mesh.n_edges() + 3 * static_cast<std::size_t>(mesh.n_faces()),
+               3 * static_cast<std::size_t>(mesh.n_faces()));
   std::vector<Face> faces;
   faces.reserve(mesh.n_faces());
   for (Face f : mesh.faces()) faces.push_back(f);

@@ -214,6 +214,16 @@ Halfedge TriangleMesh::find_halfedge(Vertex a, Vertex b) const {
   return {};
 }
 
+void TriangleMesh::reserve(std::size_t vertices, std::size_t edges, std::size_t faces) {
+  points_.reserve(vertices);
+  vertex_halfedge_.reserve(vertices);
+  to_vertex_.reserve(2 * edges);
+  next_.reserve(2 * edges);
+  prev_.reserve(2 * edges);
+  face_.reserve(2 * edges);
+  face_halfedge_.reserve(faces);
+}
+
 void TriangleMesh::permute_vertices(const std::vector<std::uint32_t>& new_index) {
   const std::uint32_t n = n_vertices();
   if (new_index.size() != n) {

@@ -11,6 +11,7 @@
 
 #include <array>
 #include <compare>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -162,6 +163,9 @@ class TriangleMesh {
   [[nodiscard]] bool is_flip_ok(Edge e) const;
   /// Flips interior edge e (requires is_flip_ok). Keeps the face and halfedge indices of e.
   void flip(Edge e);
+  /// Reserves room for this many vertices, edges and faces in all (growth by split and
+  /// add_vertex then does not reallocate).
+  void reserve(std::size_t vertices, std::size_t edges, std::size_t faces);
   /// Renumbers the vertices: vertex v becomes new_index[v.idx] (a permutation of
   /// 0..n_vertices()-1; throws InvalidArgument otherwise). Halfedges and faces keep their
   /// indices. For memory locality, e.g. vertices in spatial order.
