@@ -9,3 +9,11 @@ foreach(src ${HPDSMT_BENCH_SOURCES})
   target_compile_definitions(${name} PRIVATE HPDSMT_DATA_DIR="${HPDSMT_DATA_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endforeach()
+
+# The peers of the evaluation (bench/evaluate.sh, issue 6): CGAL EMS, Lindstrom-Turk and
+# isotropic remeshing to a triangle count, as a command-line tool (not a Google Benchmark).
+add_executable(hpdsmt_peers ${CMAKE_CURRENT_SOURCE_DIR}/peers.cpp)
+target_link_libraries(hpdsmt_peers PRIVATE hpdsmt::hpdsmt CGAL::CGAL CLI11::CLI11 nlohmann_json::nlohmann_json hpdsmt_warnings)
+set_target_properties(hpdsmt_peers PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+# CGAL's remeshing inlines into a -Wnull-dereference false positive in Surface_mesh.h.
+target_compile_options(hpdsmt_peers PRIVATE -Wno-null-dereference)

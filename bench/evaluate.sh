@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
+# The evaluation of §7 of the seed paper (issue 6), from a clean clone, in one command:
+#   bash bench/evaluate.sh [--meshes bunny00,kitten,...] [--quick] [--aip auto|all|none] [--reuse-mt]
+# installs what it needs (Debian packages, idempotent; as root), configures and builds
+# hpdsmt and the peers tool (Release, in BUILD_DIR, default ./build), then runs
+# bench/evaluate.py, which writes docs/results/: table1.csv, table1.md, timing.{md,csv},
+# fig10.{png,md}, fig11.{png,md}, fig12_bunny00.png, evaluation.json. Intermediate meshes go to
+# BUILD_DIR/eval. Options (passed to bench/evaluate.py, see its --help):
+#   --meshes a,b     only these meshes (stems: bunny00 kitten fertility elephant spot armadillo igea)
+#   --quick          skip the large meshes (armadillo; igea, whose build takes 3-7 min and ~1.5 GB)
+#   --aip MODE       MeshLab AIP: auto (bunny00 only, default), all, none (minutes per mesh)
+#   --reuse-mt       reuse the .hmt files of an earlier run in BUILD_DIR/eval (development only)
+# Environment: BUILD_DIR, HPDSMT_DATA_DIR (default ../shared/data), JOBS (ninja -j, default 2).
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$root"
+build_dir="${BUILD_DIR:-build}"
+command_line="bench/evaluate.sh $(printf '%q ' "$@")"
+
+want_aip=1
+prev=""
+for arg in "$@"; do
+  if [ "$prev" = "--aip" ] && [ "$arg" = "none" ]; then want_aip=0; fi
+  case "$arg" in --aip=none) want_aip=0 ;; esac
+  prev="$arg"
+done
+
+# -- packages ------------------------------------------------------------------------------
+bash scripts/install-deps.sh
+packages=(python3 python3-numpy python3-matplotlib)
+[ "$want_aip" = 1 ] && packages+=(meshlab xvfb xauth)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "evaluate: missing packages: ${missing[*]}; run as root (or install them)" >&2
+    exit 1
+  fi
+  echo "evaluate: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+# -- build ---------------------------------------------------------------------------------
+data_args=()
+[ -n "${HPDSMT_DATA_DIR:-}" ] && data_args=(-DHPDSMT_DATA_DIR="$HPDSMT_DATA_DIR")
+if [ ! -f "$build_dir/CMakeCache.txt" ]; then
+  cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release "${data_args[@]}"
+fi
+ninja -C "$build_dir" -j "${JOBS:-2}" hpdsmt_cli hpdsmt_peers
+
+# -- run -----------------------------------------------------------------------------------
+# Debian's interpreter, which has the packages installed above (not a pyenv/venv python3 on PATH).
+exec /usr/bin/python3 bench/evaluate.py --build-dir "$build_dir" --command "$command_line" "$@"
