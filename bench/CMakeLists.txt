@@ -17,3 +17,22 @@ target_link_libraries(hpdsmt_peers PRIVATE hpdsmt::hpdsmt CGAL::CGAL CLI11::CLI1
 set_target_properties(hpdsmt_peers PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 # CGAL's remeshing inlines into a -Wnull-dereference false positive in Surface_mesh.h.
 target_compile_options(hpdsmt_peers PRIVATE -Wno-null-dereference)
+
+# Fast smoke tests of the peers tool (label bench; well under a second each): each method reaches
+# its count on the repository's trefoil (3,840 triangles), bad input exits non-zero.
+if(HPDSMT_BUILD_TESTS)
+  set(_trefoil ${PROJECT_SOURCE_DIR}/data/trefoil.off)
+  foreach(method ems lt remesh)
+    add_test(NAME peers_${method}_trefoil
+             COMMAND hpdsmt_peers ${method} ${_trefoil} -o ${PROJECT_BINARY_DIR}/bench/peers_${method}_test.off -n 200)
+    set_tests_properties(peers_${method}_trefoil PROPERTIES LABELS bench)
+  endforeach()
+  # EMS and LT land exactly on an even count; the remeshing within its 2 % tolerance.
+  set_tests_properties(peers_ems_trefoil peers_lt_trefoil PROPERTIES PASS_REGULAR_EXPRESSION "\"triangles\": 200,")
+  set_tests_properties(peers_remesh_trefoil PROPERTIES PASS_REGULAR_EXPRESSION "\"within_tolerance\": true")
+  add_test(NAME peers_missing_input COMMAND hpdsmt_peers ems ${PROJECT_SOURCE_DIR}/data/no-such-mesh.off
+                                            -o ${PROJECT_BINARY_DIR}/bench/peers_missing.off -n 200)
+  add_test(NAME peers_too_many_triangles COMMAND hpdsmt_peers lt ${_trefoil}
+                                                 -o ${PROJECT_BINARY_DIR}/bench/peers_big.off -n 100000)
+  set_tests_properties(peers_missing_input peers_too_many_triangles PROPERTIES WILL_FAIL TRUE LABELS bench)
+endif()

@@ -780,6 +780,8 @@ def render(meshes, out_png, title):
         p = (v - center) @ rot.T
         tri = p[f]
         n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        if np.einsum("ij,ij->", tri[:, 0], n) < 0:  # inward-oriented mesh: flip the normals
+            n = -n
         front = n[:, 2] > 0
         nn = n[front] / np.linalg.norm(n[front], axis=1, keepdims=True)
         shade = 0.25 + 0.75 * np.clip(nn @ light, 0, 1)
