@@ -388,7 +388,7 @@ def fmt(col, v):
         return ""
     v = float(v)
     if col == "seconds":
-        return f"{v:.2g}"
+        return f"{v:.0f}" if v >= 100 else f"{v:.1f}" if v >= 10 else f"{v:.2g}"
     return f"{v:.{DIGITS.get(col, 2)}f}"
 
 
@@ -448,7 +448,8 @@ def summary_lines(rows):
             by_key[order[-1]][r["method"]] = r
     lines = []
     checks = [("min_angle_min", "max", "smallest angle"), ("aspect_max", "min", "worst aspect ratio"),
-              ("max_angle_max", "min", "largest angle"), ("hausdorff_max", "min", "Hausdorff distance"),
+              ("max_angle_max", "min", "largest angle"), ("min_angle_mean", "max", "mean min angle"),
+              ("aspect_mean", "min", "mean aspect ratio"), ("hausdorff_max", "min", "Hausdorff distance"),
               ("hausdorff_mean", "min", "mean distance"), ("valence_sd", "min", "valence sd")]
     for peer in METHODS[1:]:
         pairs = [(g["HPDS-MT"], g[peer]) for g in by_key.values() if peer in g]
@@ -506,6 +507,17 @@ def write_table_md(path, rows, results, command):
     w.append("")
     w.extend(summary_lines(rows))
     w.append("")
+    hp = [r for r in rows if r["method"] == "HPDS-MT"]
+    if hp:
+        w.append(f"- **HPDS-MT against its own bounds**: smallest angle over all its rows "
+                 f"{min(r['min_angle_min'] for r in hp):.2f}° (bound 28.36°), largest angle "
+                 f"{max(r['max_angle_max'] for r in hp):.2f}° (bound 123.28°), worst aspect ratio "
+                 f"{max(r['aspect_max'] for r in hp):.2f} (bound 3.209), in every row; peer rows within all three bounds: "
+                 f"{sum(1 for r in rows if r['method'] != 'HPDS-MT' and r['min_angle_min'] >= 28.36 and r['max_angle_max'] <= 123.28 and r['aspect_max'] <= 3.209)} "
+                 f"of {sum(1 for r in rows if r['method'] != 'HPDS-MT')}.")
+    w.extend(seed_comparison(rows))
+    w.extend(aip_notes(results))
+    w.append("")
     w.append(AUTHOR_NOTES)
     w.append("")
     datasets = []
@@ -543,6 +555,36 @@ def write_table_md(path, rows, results, command):
                 w.extend(md_group([s for s in srows if s["triangles"] == n], cols[:-1]))
             w.append("")
     Path(path).write_text("\n".join(w) + "\n")
+
+
+def seed_comparison(rows):
+    """Our rows against the seed's, method by method, at the matching (k-th) count."""
+    seed = load_seed()
+    out = []
+    for ds, sname in SEED_NAMES.items():
+        for m in ("HPDS-MT", "EMS", "AIP"):
+            ours = [r for r in rows if r["dataset"] == ds and r["method"] == m]
+            theirs = [s for s in seed if s["dataset"] == sname and s["method"] == m]
+            if not ours or not theirs:
+                continue
+            pairs = list(zip(ours, theirs))
+            cells = "; ".join(f"{o['triangles']} vs {t['triangles']}: min angle {o['min_angle_min']:.2f} vs "
+                              f"{float(t['min_angle_min']):.2f}, aspect max {o['aspect_max']:.2f} vs "
+                              f"{float(t['aspect_max']):.2f}, Hausdorff {o['hausdorff_max']:.2f} vs "
+                              f"{float(t['hausdorff_max']):.2f} %" for o, t in pairs)
+            out.append(f"- **{m} on {ds}, ours vs the seed's** (counts k-th to k-th): {cells}.")
+    return out
+
+
+def aip_notes(results):
+    out = []
+    for name, r in results["meshes"].items():
+        for a in r.get("aip", []):
+            if "error" in a:
+                msg = a["error"].replace("\n", " / ")
+                out.append(f"- **AIP failed on {name} at {a['target_triangles']} triangles** after "
+                           f"{a.get('wall_seconds', 0):.0f} s: {msg}. Its row is missing.")
+    return out
 
 
 AUTHOR_NOTES = """Reading the counts: a win is a strictly better value in the same row group. The shape columns
