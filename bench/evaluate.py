@@ -240,16 +240,26 @@ class Evaluation:
         env = dict(os.environ, QT_QPA_PLATFORM="offscreen")
         cmd = ["xvfb-run", "-a", "-s", "-screen 0 1024x768x24", "meshlabserver", "-i",
                Path(input_path).resolve(), "-s", mlx.resolve()]
-        try:
-            _, wall, rss, code, err = run(cmd, env=env, timeout=self.a.aip_timeout, check=False)
-        except Exception as e:  # noqa: BLE001
-            return {"error": f"meshlabserver could not run: {e}"}
+        # meshlabserver 2020.09 sometimes exits 255 a few seconds into this filter (seen once at
+        # bunny00's 738 count; the same script then ran to the end by hand): one retry when a
+        # run fails within two minutes.
+        failures = []
+        for attempt in (1, 2):
+            try:
+                _, wall, rss, code, err = run(cmd, env=env, timeout=self.a.aip_timeout, check=False)
+            except Exception as e:  # noqa: BLE001
+                return {"error": f"meshlabserver could not run: {e}"}
+            if code == 0 and abs_file.exists():
+                break
+            failures.append(f"attempt {attempt}: exit {code} after {wall:.0f} s")
+            if wall > 120:
+                break
         if code != 0 or not abs_file.exists():
-            return {"error": f"meshlabserver exit {code}, no abstract mesh written; stderr tail: "
-                             f"{err.strip()[-300:]}", "wall_seconds": wall}
+            return {"error": f"meshlabserver failed ({'; '.join(failures)}), no abstract mesh written; "
+                             f"stderr tail: {err.strip()[-300:]}", "wall_seconds": wall}
         faces = abs_to_off(abs_file, out_off)
         return {"triangles": faces, "wall_seconds": wall, "seconds": wall, "peak_rss_mb": rss,
-                "command": cmd_text(cmd), "range": [lo, hi]}
+                "command": cmd_text(cmd), "range": [lo, hi], "failed_attempts": failures}
 
     def evaluate_mesh(self, name, file):
         input_path = self.data / file
