@@ -13,10 +13,11 @@ endforeach()
 # The peers of the evaluation (bench/evaluate.sh, issue 6): CGAL EMS, Lindstrom-Turk and
 # isotropic remeshing to a triangle count, as a command-line tool (not a Google Benchmark).
 add_executable(hpdsmt_peers ${CMAKE_CURRENT_SOURCE_DIR}/peers.cpp)
-target_link_libraries(hpdsmt_peers PRIVATE hpdsmt::hpdsmt CGAL::CGAL CLI11::CLI11 nlohmann_json::nlohmann_json hpdsmt_warnings)
+target_link_libraries(hpdsmt_peers PRIVATE hpdsmt::hpdsmt CGAL::CGAL CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(hpdsmt_peers PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
-# CGAL's remeshing inlines into a -Wnull-dereference false positive in Surface_mesh.h.
-target_compile_options(hpdsmt_peers PRIVATE -Wno-null-dereference)
+# The project's warnings but -Wnull-dereference: CGAL's Surface_mesh and remeshing inline into
+# false positives of it in their own headers (hpdsmt_warnings would put it back last).
+target_compile_options(hpdsmt_peers PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wold-style-cast -Wunused)
 
 # Fast smoke tests of the peers tool (label bench; well under a second each): each method reaches
 # its count on the repository's trefoil (3,840 triangles), bad input exits non-zero.
