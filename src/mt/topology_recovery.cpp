@@ -6,46 +6,21 @@
 #include <cmath>
 #include <map>
 #include <numeric>
-#include <unordered_map>
 
 #include "hpdsmt/geometry/aabb_tree.h"
+#include "sampling/point_grid.h"
 
 namespace hpdsmt {
 
 namespace {
 
-// A grid hash that grows: points within h of a query are in the 27 cells around it.
-class DynamicGrid {
- public:
-  explicit DynamicGrid(double h) : h_(h) {}
-  void add(const Vec3& p) {
-    cells_[key(p, 0, 0, 0)].push_back(p);
-  }
-  /// Squared distance to the nearest point within h (h^2 when none is).
-  [[nodiscard]] double nearest_squared(const Vec3& p) const {
-    double best = h_ * h_;
-    for (int dx = -1; dx <= 1; ++dx) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dz = -1; dz <= 1; ++dz) {
-          const auto it = cells_.find(key(p, dx, dy, dz));
-          if (it == cells_.end()) continue;
-          for (const Vec3& q : it->second) best = std::min(best, squared_distance(p, q));
-        }
-      }
-    }
-    return best;
-  }
-
- private:
-  [[nodiscard]] std::uint64_t key(const Vec3& p, int dx, int dy, int dz) const {
-    const auto u = [&](double c, int d) {
-      return static_cast<std::uint64_t>(static_cast<long long>(std::floor(c / h_)) + d) & 0x1fffffULL;
-    };
-    return (u(p.x, dx) << 42) | (u(p.y, dy) << 21) | u(p.z, dz);
-  }
-  double h_;
-  std::unordered_map<std::uint64_t, std::vector<Vec3>> cells_;
-};
+// Squared distance from p to the nearest of `points` listed in `grid` (cell size h), capped
+// at h^2: only the 27 cells around p are looked at.
+double nearest_squared(const PointGrid& grid, const std::vector<Vec3>& points, const Vec3& p, double h) {
+  double best = h * h;
+  grid.for_each_near(p, [&](std::uint32_t j) { best = std::min(best, squared_distance(p, points[j])); });
+  return best;
+}
 
 struct Candidate {
   SurfacePoint where;
@@ -131,15 +106,14 @@ TopologyRecoveryResult recover_topology(const TriangleMesh& input, std::vector<S
     result.rounds = round;
     // Where to look: near the defects, and where |M| is far from |RDT|.
     const std::vector<std::uint32_t> defects = topological_defect_vertices(rdt.triangulation);
-    DynamicGrid near_defect(2.0 * finest_radius);
-    for (std::uint32_t d : defects) near_defect.add(rdt.triangulation.points[d]);
+    const double search = 2.0 * finest_radius;
+    const PointGrid near_defect(rdt.triangulation.points, defects, search);
     const TriangleAabbTree rdt_tree(rdt.triangulation);
-    DynamicGrid spacing(radius);
-    DynamicGrid spread(2.0 * finest_radius);
-    for (const Sample& s : samples) {
-      spacing.add(s.position);
-      spread.add(s.position);
-    }
+    std::vector<Vec3> positions;  // of the samples, then of the points accepted this round
+    positions.reserve(samples.size());
+    for (const Sample& s : samples) positions.push_back(s.position);
+    PointGrid spacing(positions, radius);
+    const PointGrid spread(positions, search);
 
     // Priority: distance to the nearest sample (near a defect) or to |RDT| (far from it).
     // Without local defects the RDT is a closed manifold of the wrong genus (a handle lost or
@@ -154,11 +128,12 @@ TopologyRecoveryResult recover_topology(const TriangleMesh& input, std::vector<S
     const double far_threshold = defects.empty() ? 0.5 * farthest : finest_radius;
     std::vector<std::pair<double, std::uint32_t>> order;
     std::size_t far = 0;
-    const double search = 2.0 * finest_radius;
     for (std::uint32_t i = 0; i < candidates.size(); ++i) {
       const Vec3& p = candidates[i].position;
       double priority = -1.0;
-      if (near_defect.nearest_squared(p) < search * search) priority = std::sqrt(spread.nearest_squared(p));
+      if (nearest_squared(near_defect, rdt.triangulation.points, p, search) < search * search) {
+        priority = std::sqrt(nearest_squared(spread, positions, p, search));
+      }
       if (to_rdt[i] > far_threshold) {
         ++far;
         priority = std::max(priority, to_rdt[i]);
@@ -173,8 +148,9 @@ TopologyRecoveryResult recover_topology(const TriangleMesh& input, std::vector<S
     std::size_t added = 0;
     for (const auto& [neg_priority, i] : order) {
       const Candidate& c = candidates[i];
-      if (spacing.nearest_squared(c.position) < radius * radius) continue;
-      spacing.add(c.position);
+      if (nearest_squared(spacing, positions, c.position, radius) < radius * radius) continue;
+      spacing.insert(static_cast<std::uint32_t>(positions.size()), c.position);
+      positions.push_back(c.position);
       Sample s;
       s.where = c.where;
       s.position = c.position;

@@ -19,8 +19,10 @@ class PointGrid {
     for (std::uint32_t i = 0; i < points.size(); ++i) cells_[key(cell(points[i]))].push_back(i);
   }
   PointGrid(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& ids, double h) : h_(h) {
-    for (std::uint32_t id : ids) cells_[key(cell(points[id]))].push_back(id);
+    for (std::uint32_t id : ids) insert(id, points[id]);
   }
+  /// Adds point `id` at p (for grids that grow as points are accepted).
+  void insert(std::uint32_t id, const Vec3& p) { cells_[key(cell(p))].push_back(id); }
   template <class F>
   void for_each_near(const Vec3& p, F&& f) const {
     const auto c = cell(p);
