@@ -76,17 +76,12 @@ int run_build(BuildArgs& args) {
     for (const MtSample& x : built.mt.samples) all.points.push_back(x.position);
     for (const MtTriangle& t : built.mt.triangles) all.triangles.push_back(t.vertices);
     const BoundViolations v = count_bound_violations(all, args.sampling.ratio);
-    double below30 = 0;
-    for (const MtTriangle& t : built.mt.triangles) {
-      if (min_angle_degrees(all.points[t.vertices[0]], all.points[t.vertices[1]], all.points[t.vertices[2]]) < 30.0)
-        below30 += 1;
-    }
     meta["mt_quality"] = {{"triangles", v.triangles},
                           {"violating_triangles", v.violating_triangles},
                           {"above_aspect_ratio_bound", v.above_aspect_ratio_bound},
                           {"below_min_angle_bound", v.below_min_angle_bound},
                           {"above_max_angle_bound", v.above_max_angle_bound},
-                          {"share_min_angle_below_30", v.triangles ? below30 / static_cast<double>(v.triangles) : 0.0}};
+                          {"share_min_angle_below_30", triangle_quality(all).share_min_angle_below_30}};
   }
   meta["nodes"] = built.mt.nodes.size();
   meta["arcs"] = built.mt.arcs.size();

@@ -74,11 +74,7 @@ BuildResult check_build(const TriangleMesh& mesh, const SamplingResult& sampling
   EXPECT_EQ(v.above_aspect_ratio_bound, 0u) << name;
   EXPECT_EQ(v.below_min_angle_bound, 0u) << name;
   EXPECT_EQ(v.above_max_angle_bound, 0u) << name;
-  std::size_t below30 = 0;
-  for (const MtTriangle& t : mt.triangles) {
-    if (min_angle_degrees(all.points[t.vertices[0]], all.points[t.vertices[1]], all.points[t.vertices[2]]) < 30.0)
-      ++below30;
-  }
+  const QualityStats quality = triangle_quality(all);
   const TriangleSoup drain = mt_front_mesh(mt, n_nodes - 1);
   EXPECT_EQ(drain.triangles.size(), b.stats.drain_triangles) << name;
   EXPECT_LE(drain.triangles.size(), expect.max_drain) << name << ": the drain is not small";
@@ -87,8 +83,8 @@ BuildResult check_build(const TriangleMesh& mesh, const SamplingResult& sampling
               "root %zu, drain %zu, min angle over the MT %.2f deg\n",
               name, b.stats.samples, b.stats.removed, b.stats.kept_mismatch, b.stats.kept_not_disk,
               b.stats.kept_topology, b.stats.kept_shape, b.stats.refinements, b.stats.rescued_by_refinement,
-              mt.triangles.size(), 100.0 * static_cast<double>(below30) / static_cast<double>(mt.triangles.size()),
-              b.stats.root_triangles, drain.triangles.size(), triangle_quality(all).min_angle.min);
+              mt.triangles.size(), 100.0 * quality.share_min_angle_below_30, b.stats.root_triangles,
+              drain.triangles.size(), quality.min_angle.min);
   // Round trip through the file format.
   const auto file = hpdsmt::test::scratch_dir(std::string("mt_") + name) / "model.hmt";
   write_hmt(mt, file);
