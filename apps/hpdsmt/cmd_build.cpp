@@ -96,6 +96,9 @@ int run_build(BuildArgs& args) {
                                 {"removals_refined", s.refined_removals},
                                 {"removals_rescued", s.rescued_by_refinement},
                                 {"faces_refined", s.refined_faces}};
+  // The file's metadata holds only what the input, options and seed determine, so that the same
+  // build writes the same bytes; timings and memory go to the report alone.
+  built.mt.metadata_json = meta.dump();
   meta["timings"] = {{"lfs", sampling.seconds_lfs},
                      {"sampling", sampling.seconds_sampling},
                      {"grading", sampling.seconds_grading},
@@ -107,7 +110,6 @@ int run_build(BuildArgs& args) {
                              {"initial_mesh", static_cast<double>(s.peak_bytes_initial) / mib},
                              {"dense_mesh", static_cast<double>(s.peak_bytes_dense) / mib},
                              {"decimation", static_cast<double>(s.peak_bytes_decimation) / mib}};
-  built.mt.metadata_json = meta.dump();
   write_hmt(built.mt, args.output);
 
   if (args.json) {

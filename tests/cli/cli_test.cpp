@@ -280,6 +280,15 @@ TEST(Cli, BuildWritesAValidatedMtAndRefusesOpenMeshes) {
   EXPECT_GT(j["removed"].get<std::size_t>(), 0u);
   EXPECT_EQ(j["nodes"].get<std::size_t>(), j["removed"].get<std::size_t>() + 2);  // root + removals + drain
   EXPECT_LT(j["drain_triangles"].get<std::size_t>(), j["root_triangles"].get<std::size_t>());
+  EXPECT_TRUE(j.contains("timings"));  // in the report, not in the file (below)
+  // Same input, options and seed: the same bytes, whatever the thread count; another seed differs.
+  const auto again = dir / "again.hmt";
+  r = run("build " + quoted(default_mesh) + " -o " + quoted(again) + " --threads 1 -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_file(model), read_file(again)) << "two builds with the same input, options and seed differ";
+  r = run("build " + quoted(default_mesh) + " -o " + quoted(again) + " --seed 2 -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(read_file(model), read_file(again));
   const auto open = dir / "open.off";
   write_file(open, "OFF\n4 3 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n");
   const auto out = dir / "open.hmt";
