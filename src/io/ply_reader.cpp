@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <type_traits>
 
 #include "io/readers.h"
 
@@ -79,48 +80,37 @@ std::int64_t max_value(PlyType type) {
   return 0;
 }
 
-double decode_real(PlyType type, const unsigned char* p, bool big) {
+// One switch over the stored type for both readers of a scalar.
+template <class Out>
+Out decode_as(PlyType type, const unsigned char* p, bool big) {
   switch (type) {
     case PlyType::int8:
-      return load<std::int8_t>(p, big);
+      return static_cast<Out>(load<std::int8_t>(p, big));
     case PlyType::uint8:
-      return load<std::uint8_t>(p, big);
+      return static_cast<Out>(load<std::uint8_t>(p, big));
     case PlyType::int16:
-      return load<std::int16_t>(p, big);
+      return static_cast<Out>(load<std::int16_t>(p, big));
     case PlyType::uint16:
-      return load<std::uint16_t>(p, big);
+      return static_cast<Out>(load<std::uint16_t>(p, big));
     case PlyType::int32:
-      return load<std::int32_t>(p, big);
+      return static_cast<Out>(load<std::int32_t>(p, big));
     case PlyType::uint32:
-      return load<std::uint32_t>(p, big);
+      return static_cast<Out>(load<std::uint32_t>(p, big));
     case PlyType::float32:
-      return load<float>(p, big);
+      if constexpr (std::is_floating_point_v<Out>) return static_cast<Out>(load<float>(p, big));
+      break;
     case PlyType::float64:
-      return load<double>(p, big);
+      if constexpr (std::is_floating_point_v<Out>) return static_cast<Out>(load<double>(p, big));
+      break;
   }
-  return 0.0;
+  return Out{0};
 }
+
+double decode_real(PlyType type, const unsigned char* p, bool big) { return decode_as<double>(type, p, big); }
 
 // Only called for integer types (the header parser refuses real-valued counts and indices).
 std::int64_t decode_integer(PlyType type, const unsigned char* p, bool big) {
-  switch (type) {
-    case PlyType::int8:
-      return load<std::int8_t>(p, big);
-    case PlyType::uint8:
-      return load<std::uint8_t>(p, big);
-    case PlyType::int16:
-      return load<std::int16_t>(p, big);
-    case PlyType::uint16:
-      return load<std::uint16_t>(p, big);
-    case PlyType::int32:
-      return load<std::int32_t>(p, big);
-    case PlyType::uint32:
-      return load<std::uint32_t>(p, big);
-    case PlyType::float32:
-    case PlyType::float64:
-      break;
-  }
-  return 0;
+  return decode_as<std::int64_t>(type, p, big);
 }
 
 struct Property {
