@@ -27,24 +27,9 @@ for arg in "$@"; do
 done
 
 # -- packages ------------------------------------------------------------------------------
-bash scripts/install-deps.sh
 packages=(python3 python3-numpy python3-matplotlib)
 [ "$want_aip" = 1 ] && packages+=(meshlab xvfb xauth)
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  if [ "$(id -u)" -ne 0 ]; then
-    echo "evaluate: missing packages: ${missing[*]}; run as root (or install them)" >&2
-    exit 1
-  fi
-  echo "evaluate: installing ${missing[*]}"
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq
-  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-fi
-
+bash scripts/install-deps.sh "${packages[@]}"
 # -- build ---------------------------------------------------------------------------------
 data_args=()
 [ -n "${HPDSMT_DATA_DIR:-}" ] && data_args=(-DHPDSMT_DATA_DIR="$HPDSMT_DATA_DIR")

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs every Debian package hpdsmt uses. Idempotent: prints nothing and
-# touches nothing when all packages are already present.
+# Installs every Debian package hpdsmt uses, plus any package named on the command line
+# (bench/evaluate.sh adds its plotting and MeshLab packages this way). Idempotent: prints
+# nothing and touches nothing when all packages are already present.
 # SPDX-License-Identifier: GPL-3.0-or-later
 set -euo pipefail
 
@@ -10,6 +11,7 @@ packages=(
   libeigen3-dev libtbb-dev
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  "$@"
 )
 
 missing=()
