@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "hpdsmt/mesh/exceptions.h"
@@ -102,75 +103,53 @@ T get(const unsigned char*& p) {
   return value;
 }
 
-void encode(const MtSample& s, unsigned char* p) {
-  put(p, s.position.x);
-  put(p, s.position.y);
-  put(p, s.position.z);
-  put(p, s.face);
-  put(p, s.u);
-  put(p, s.v);
-  put(p, s.level);
-  put(p, s.radius);
-  put(p, s.alpha);
-  put(p, s.beta);
+// The fields of each record, in file order: one list serves the writer and the reader.
+template <class Sample, class F>
+void fields(Sample& s, F&& f) requires std::is_same_v<std::remove_const_t<Sample>, MtSample> {
+  f(s.position.x);
+  f(s.position.y);
+  f(s.position.z);
+  f(s.face);
+  f(s.u);
+  f(s.v);
+  f(s.level);
+  f(s.radius);
+  f(s.alpha);
+  f(s.beta);
 }
-void decode(const unsigned char* p, MtSample& s) {
-  s.position.x = get<double>(p);
-  s.position.y = get<double>(p);
-  s.position.z = get<double>(p);
-  s.face = get<std::uint32_t>(p);
-  s.u = get<double>(p);
-  s.v = get<double>(p);
-  s.level = get<std::uint32_t>(p);
-  s.radius = get<double>(p);
-  s.alpha = get<double>(p);
-  s.beta = get<double>(p);
+template <class Triangle, class F>
+void fields(Triangle& t, F&& f) requires std::is_same_v<std::remove_const_t<Triangle>, MtTriangle> {
+  for (auto& v : t.vertices) f(v);
+  f(t.creator);
+  f(t.destroyer);
 }
-
-void encode(const MtTriangle& t, unsigned char* p) {
-  for (std::uint32_t v : t.vertices) put(p, v);
-  put(p, t.creator);
-  put(p, t.destroyer);
+template <class Node, class F>
+void fields(Node& n, F&& f) requires std::is_same_v<std::remove_const_t<Node>, MtNode> {
+  f(n.sample);
+  f(n.level);
+  f(n.alpha);
+  f(n.beta);
+  f(n.hausdorff_bound);
 }
-void decode(const unsigned char* p, MtTriangle& t) {
-  for (std::uint32_t& v : t.vertices) v = get<std::uint32_t>(p);
-  t.creator = get<std::uint32_t>(p);
-  t.destroyer = get<std::uint32_t>(p);
+template <class Arc, class F>
+void fields(Arc& a, F&& f) requires std::is_same_v<std::remove_const_t<Arc>, MtArc> {
+  f(a.from);
+  f(a.to);
+  f(a.first_triangle);
+  f(a.triangle_count);
 }
-
-void encode(const MtNode& n, unsigned char* p) {
-  put(p, n.sample);
-  put(p, n.level);
-  put(p, n.alpha);
-  put(p, n.beta);
-  put(p, n.hausdorff_bound);
-}
-void decode(const unsigned char* p, MtNode& n) {
-  n.sample = get<std::uint32_t>(p);
-  n.level = get<std::uint32_t>(p);
-  n.alpha = get<double>(p);
-  n.beta = get<double>(p);
-  n.hausdorff_bound = get<double>(p);
+template <class Index, class F>
+void fields(Index& index, F&& f) requires std::is_same_v<std::remove_const_t<Index>, std::uint32_t> {
+  f(index);
 }
 
-void encode(const MtArc& a, unsigned char* p) {
-  put(p, a.from);
-  put(p, a.to);
-  put(p, a.first_triangle);
-  put(p, a.triangle_count);
+template <class T>
+void encode(const T& record, unsigned char* p) {
+  fields(record, [&p](const auto& value) { put(p, value); });
 }
-void decode(const unsigned char* p, MtArc& a) {
-  a.from = get<std::uint32_t>(p);
-  a.to = get<std::uint32_t>(p);
-  a.first_triangle = get<std::uint32_t>(p);
-  a.triangle_count = get<std::uint32_t>(p);
-}
-
-void encode(std::uint32_t index, unsigned char* p) {
-  put(p, index);
-}
-void decode(const unsigned char* p, std::uint32_t& index) {
-  index = get<std::uint32_t>(p);
+template <class T>
+void decode(const unsigned char* p, T& record) {
+  fields(record, [&p](auto& value) { value = get<std::remove_reference_t<decltype(value)>>(p); });
 }
 
 /// Encodes the records of one vector chunk by chunk and hands each chunk to `sink`.
