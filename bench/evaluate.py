@@ -11,6 +11,7 @@ fronts against the bound beta_z), Fig. 12-style renders and the timing table, al
 docs/results/. Intermediate meshes go to the work folder (default build/eval).
 """
 import argparse
+import concurrent.futures
 import csv
 import datetime
 import json
@@ -261,6 +262,9 @@ class Evaluation:
         return {"triangles": faces, "wall_seconds": wall, "seconds": wall, "peak_rss_mb": rss,
                 "command": cmd_text(cmd), "range": [lo, hi], "failed_attempts": failures}
 
+    def uses_aip(self, name):
+        return self.a.aip == "all" or (self.a.aip == "auto" and name == "bunny00")
+
     def evaluate_mesh(self, name, file):
         input_path = self.data / file
         log(f"== {name}: {input_path}")
@@ -275,8 +279,9 @@ class Evaluation:
         fine = max(750, round(1.8 * middle))
         r = {"input": str(input_path), "input_triangles": in_tris, "build": build, "targets": [coarse, middle, fine],
              "rows": [], "fronts": [], "fig11": []}
-        use_aip = self.a.aip == "all" or (self.a.aip == "auto" and name == "bunny00")
+        use_aip = self.uses_aip(name)
         counts = []
+        per_count = []  # (count, outputs), in count order
         for target in (coarse, middle, fine):
             off = d / f"hpds_t{target}.off"
             e = self.extract(hmt, off, target)
@@ -295,13 +300,25 @@ class Evaluation:
                 j = self.peer(method, input_path, out, n)
                 r.setdefault("peers", []).append(j)
                 outputs[method.upper()] = (out, j["seconds"], j["triangles"])
-            if use_aip:
-                out = d / f"AIP_{n}.off"
-                j = self.aip(input_path, out, n, d)
+            per_count.append((n, outputs))
+        # MeshLab AIP is single-threaded and takes minutes per count: once the other methods are
+        # done (their times are not shared with it), its runs go to a pool of --aip-jobs processes.
+        futures = {}
+        if use_aip:
+            with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, self.a.aip_jobs)) as pool:
+                # Starts 15 s apart: `xvfb-run -a` picks a free display by looking for lock files,
+                # which two runs started at once could both find free.
+                def job(k, n):
+                    time.sleep(15 * k)
+                    return self.aip(input_path, d / f"AIP_{n}.off", n, d)
+                futures = {n: pool.submit(job, k, n) for k, (n, _) in enumerate(per_count)}
+        for n, outputs in per_count:
+            if n in futures:
+                j = futures[n].result()
                 j["target_triangles"] = n
                 r.setdefault("aip", []).append(j)
                 if "error" not in j:
-                    outputs["AIP"] = (out, j["seconds"], j["triangles"])
+                    outputs["AIP"] = (d / f"AIP_{n}.off", j["seconds"], j["triangles"])
                 else:
                     log(f"AIP failed on {name} at {n}: {j['error']}")
             for method in METHODS:
@@ -872,7 +889,9 @@ def main():
     ap.add_argument("--quick", action="store_true", help="skip the large meshes (armadillo, igea)")
     ap.add_argument("--aip", choices=["auto", "all", "none"], default="auto",
                     help="MeshLab AIP: auto = bunny00 only (default), all meshes, or none")
-    ap.add_argument("--aip-timeout", type=float, default=1800.0)
+    ap.add_argument("--aip-timeout", type=float, default=3600.0,
+                    help="seconds one meshlabserver run may take (wall; a loaded machine needs more)")
+    ap.add_argument("--aip-jobs", type=int, default=2, help="meshlabserver runs at once (one per count)")
     ap.add_argument("--ratio-mesh", default="kitten", help="mesh of Fig. 10 right ('' to skip)")
     ap.add_argument("--render-mesh", default="bunny00")
     ap.add_argument("--reuse-mt", action="store_true", help="reuse .hmt files of an earlier run in the work folder")
@@ -905,10 +924,13 @@ def main():
            "load_before": " ".join(Path("/proc/loadavg").read_text().split()[:3])}
     ev.results["context"] = ctx
     ev.results["command"] = command
-    for n, f in meshes:
+    # The meshes MeshLab AIP runs on go last: the others' rows do not wait for it.
+    for n, f in sorted(meshes, key=lambda m: ev.uses_aip(m[0])):
         ev.evaluate_mesh(n, f)
         if n in ("fertility", "bunny00"):
             ev.fig11(n, f)
+    order = [n for n, _, _ in MESHES]
+    ev.results["meshes"] = dict(sorted(ev.results["meshes"].items(), key=lambda kv: order.index(kv[0])))
     ratio_file = dict((n, f) for n, f, _ in MESHES).get(a.ratio_mesh)
     if a.ratio_mesh and ratio_file and (names is None or a.ratio_mesh in names):
         ev.fig10_ratios(a.ratio_mesh, ratio_file)
