@@ -24,4 +24,4 @@ cmake --build "$san" --parallel "$(nproc)" --target hpdsmt_io_tests hpdsmt_mesh_
 # The MT builds of the large data meshes run in the Release pass only (minutes under ASan).
 (cd "$san" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --output-on-failure --parallel "$(nproc)" -L '^(io|mesh|cli|mt|extract)$' \
-  -E 'BuildMtData|BuildMtRecovery|ExtractKitten')
+  -E 'BuildMtData|BuildMtRecovery|ExtractKitten|Bunny00Seed3')

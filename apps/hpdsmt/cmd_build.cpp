@@ -64,7 +64,9 @@ int run_build(BuildArgs& args) {
   meta["coarsest_radius"] = sampling.coarsest_radius;
   meta["levels"] = sampling.levels.size();
   meta["samples"] = s.samples;
-  meta["topology_recovery"] = {{"levels_added", s.recovery_rounds}, {"points_inserted", s.recovery_inserted}};
+  meta["topology_recovery"] = {{"levels_added", s.recovery_rounds},
+                               {"points_inserted", s.recovery_inserted},
+                               {"reoriented_triangles", s.reoriented_triangles}};
   meta["removed"] = s.removed;
   meta["kept"] = {{"mismatch", s.kept_mismatch},
                   {"not_disk", s.kept_not_disk},

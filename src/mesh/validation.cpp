@@ -2,10 +2,14 @@
 #include "hpdsmt/mesh/validation.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
+#include <optional>
 #include <sstream>
 #include <tuple>
+#include <vector>
 
 #include "hpdsmt/mesh/exceptions.h"
 #include "hpdsmt/mesh/union_find.h"
@@ -243,6 +247,79 @@ std::vector<std::string> TopologyReport::contract_violations() const {
   if (components > 1) out.push_back(plural(components, "connected component", "connected components") +
                                     " (one is required)");
   return out;
+}
+
+std::optional<std::size_t> orient_consistently(TriangleSoup& soup) {
+  const std::size_t nt = soup.triangles.size();
+  // Every undirected edge with its two triangles, by sorting the 3F half-edges.
+  struct HalfEdge {
+    std::uint32_t lo, hi, triangle;
+    bool forward;  // lo -> hi in the triangle's order
+  };
+  std::vector<HalfEdge> half;
+  half.reserve(3 * nt);
+  for (std::uint32_t t = 0; t < nt; ++t) {
+    const Triangle& tri = soup.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = tri[static_cast<std::size_t>(k)], b = tri[static_cast<std::size_t>((k + 1) % 3)];
+      half.push_back({std::min(a, b), std::max(a, b), t, a < b});
+    }
+  }
+  std::sort(half.begin(), half.end(), [](const HalfEdge& x, const HalfEdge& y) {
+    return std::tie(x.lo, x.hi, x.triangle) < std::tie(y.lo, y.hi, y.triangle);
+  });
+  // Across each edge: the other triangle, and whether the two must differ in flip state
+  // (they traverse the edge in the same direction).
+  std::vector<std::array<std::pair<std::uint32_t, bool>, 3>> across(nt);
+  std::vector<std::uint8_t> filled(nt, 0);
+  for (std::size_t i = 0; i < half.size();) {
+    std::size_t j = i;
+    while (j < half.size() && half[j].lo == half[i].lo && half[j].hi == half[i].hi) ++j;
+    if (j - i != 2) return std::nullopt;
+    const HalfEdge& x = half[i];
+    const HalfEdge& y = half[i + 1];
+    const bool differ = x.forward == y.forward;
+    across[x.triangle][filled[x.triangle]++] = {y.triangle, differ};
+    across[y.triangle][filled[y.triangle]++] = {x.triangle, differ};
+    i = j;
+  }
+  // Two-colouring by breadth-first search per component; then the smaller colour flips.
+  constexpr std::uint8_t unset = 2;
+  std::vector<std::uint8_t> flip(nt, unset);
+  std::vector<std::uint32_t> queue;
+  std::vector<std::uint32_t> component;
+  std::size_t flipped = 0;
+  for (std::uint32_t seed = 0; seed < nt; ++seed) {
+    if (flip[seed] != unset) continue;
+    flip[seed] = 0;
+    queue.assign(1, seed);
+    component.clear();
+    std::size_t ones = 0;
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      const std::uint32_t t = queue[q];
+      component.push_back(t);
+      ones += flip[t];
+      for (std::uint8_t k = 0; k < filled[t]; ++k) {
+        const auto [u, differ] = across[t][k];
+        const auto want = static_cast<std::uint8_t>(flip[t] ^ (differ ? 1 : 0));
+        if (flip[u] == unset) {
+          flip[u] = want;
+          queue.push_back(u);
+        } else if (flip[u] != want) {
+          return std::nullopt;  // not orientable
+        }
+      }
+    }
+    const bool invert = 2 * ones > component.size();
+    for (std::uint32_t t : component) {
+      flip[t] = static_cast<std::uint8_t>(flip[t] ^ (invert ? 1 : 0));
+      flipped += flip[t];
+    }
+  }
+  for (std::uint32_t t = 0; t < nt; ++t) {
+    if (flip[t] != 0) std::swap(soup.triangles[t][1], soup.triangles[t][2]);
+  }
+  return flipped;
 }
 
 std::size_t remove_isolated_vertices(TriangleSoup& soup) {

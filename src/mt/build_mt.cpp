@@ -338,16 +338,26 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
       recovered = std::move(rec.samples);
     }
     if (!rdt.homeomorphic_candidate) {
+      // Every way it falls short, from the same list the input check uses.
+      const auto describe = [](const RestrictedDelaunayResult& r) {
+        std::vector<std::string> problems = r.topology.contract_violations();
+        if (r.topology.isolated_vertices > 0) {
+          problems.push_back(std::to_string(r.topology.isolated_vertices) + " samples in no triangle");
+        }
+        if (r.topology.euler_characteristic != r.surface_euler_characteristic) {
+          problems.push_back("Euler characteristic " + std::to_string(r.topology.euler_characteristic) +
+                             " instead of " + std::to_string(r.surface_euler_characteristic));
+        }
+        std::string text;
+        for (const std::string& p : problems) text += (text.empty() ? "" : "; ") + p;
+        return text;
+      };
       std::ostringstream msg;
       msg << "the restricted Delaunay triangulation of the finest level (" << sampling.samples.size()
-          << " samples) is not homeomorphic to the input (" << first.topology.boundary_edges << " boundary edges, "
-          << first.topology.non_manifold_edges << " non-manifold edges, Euler characteristic "
-          << first.topology.euler_characteristic << " instead of " << first.surface_euler_characteristic << ")";
+          << " samples) is not homeomorphic to the input (" << describe(first) << ")";
       if (options.topology_recovery_rounds > 0) {
         msg << " and topology recovery did not repair it in " << stats.recovery_rounds << " finer levels ("
-            << stats.recovery_inserted << " points inserted; now " << rdt.topology.boundary_edges
-            << " boundary edges, " << rdt.topology.non_manifold_edges << " non-manifold edges, Euler characteristic "
-            << rdt.topology.euler_characteristic << ")";
+            << stats.recovery_inserted << " points inserted; still " << describe(rdt) << ")";
       }
       msg << ": try a smaller --finest-radius";
       throw TopologyError(msg.str());
@@ -355,6 +365,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     points.clear();
     for (const Sample& s : recovered) points.push_back(s.position);
   }
+  stats.reoriented_triangles = rdt.reoriented_triangles;
   const std::vector<Sample>& samples = recovered.empty() ? sampling.samples : recovered;
   const auto n = static_cast<std::uint32_t>(samples.size());
   stats.samples = n;

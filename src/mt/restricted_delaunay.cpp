@@ -202,6 +202,22 @@ RestrictedDelaunayResult restricted_delaunay(const TriangleMesh& surface, const 
   }
 
   result.topology = analyze_topology(result.triangulation);
+  if (result.topology.closed && result.topology.manifold && !result.topology.consistently_oriented) {
+    // The surface normal at a dual edge's first crossing can disagree with its neighbours'
+    // (a crossing at a grazing angle, a thin part): the triangles are right, a few
+    // orientations are not. Orient each component consistently, keeping the majority.
+    TriangleSoup& soup = result.triangulation;
+    if (const auto flipped = orient_consistently(soup); flipped && *flipped > 0) {
+      result.reoriented_triangles = *flipped;
+      for (Triangle& tri : soup.triangles) tri = canonical_rotation(tri);
+      std::sort(soup.triangles.begin(), soup.triangles.end(), [](const Triangle& x, const Triangle& y) {
+        const Triangle sx = sorted_triple(x);
+        const Triangle sy = sorted_triple(y);
+        return sx != sy ? sx < sy : x < y;
+      });
+      result.topology = analyze_topology(soup);
+    }
+  }
   const TopologyReport& t = result.topology;
   result.homeomorphic_candidate = t.is_closed_connected_oriented_manifold() && t.isolated_vertices == 0 &&
                                   t.euler_characteristic == result.surface_euler_characteristic;

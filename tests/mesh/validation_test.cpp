@@ -115,3 +115,33 @@ TEST(Validation, OutOfRangeIndicesAreCountedNotFollowed) {
   EXPECT_EQ(r.out_of_range_indices, 1u);
   EXPECT_FALSE(r.manifold);
 }
+
+TEST(Validation, OrientConsistentlyRepairsAFewFlippedTrianglesPerComponent) {
+  // Two spheres (two components); a few triangles of each flipped. The repair flips exactly
+  // those back (the majority keeps its orientation) and leaves a consistent soup.
+  TriangleSoup a = hpdsmt::icosphere(3);
+  TriangleSoup b = hpdsmt::icosphere(2, 0.5);
+  for (Vec3& p : b.points) p += Vec3{3.0, 0.0, 0.0};
+  TriangleSoup both = a;
+  const auto offset = static_cast<std::uint32_t>(both.points.size());
+  both.points.insert(both.points.end(), b.points.begin(), b.points.end());
+  for (Triangle t : b.triangles) both.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  const TriangleSoup reference = both;
+  const std::vector<std::size_t> flipped = {0, 17, 400, 1000, 1280 + 3, 1280 + 200};
+  for (std::size_t t : flipped) std::swap(both.triangles[t][1], both.triangles[t][2]);
+  ASSERT_FALSE(analyze_topology(both).consistently_oriented);
+  const auto n = orient_consistently(both);
+  ASSERT_TRUE(n.has_value());
+  EXPECT_EQ(*n, flipped.size());
+  EXPECT_TRUE(analyze_topology(both).consistently_oriented);
+  EXPECT_EQ(both.triangles, reference.triangles);
+  // A consistent soup is left as it is.
+  EXPECT_EQ(orient_consistently(both), std::optional<std::size_t>(0));
+  // An open soup is refused and untouched.
+  TriangleSoup open = a;
+  open.triangles.pop_back();
+  std::swap(open.triangles[5][1], open.triangles[5][2]);
+  const TriangleSoup before = open;
+  EXPECT_FALSE(orient_consistently(open).has_value());
+  EXPECT_EQ(open.triangles, before.triangles);
+}

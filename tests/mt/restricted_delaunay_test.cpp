@@ -205,3 +205,22 @@ TEST(RestrictedDelaunay, KittenAtDefaultRadius) {
                 r.topology.non_manifold_edges, r.topology.boundary_edges);
   }
 }
+
+TEST(RestrictedDelaunay, Bunny00Seed3HasConsistentOrientation) {
+  // With seed 3, a few of bunny00's restricted triangles took the orientation of a surface
+  // triangle crossed at a grazing angle and disagreed with their neighbours; the RDT was a
+  // closed manifold of the right genus refused for its orientation alone ("3 edges used twice
+  // in the same direction"), and `hpdsmt build --seed 3` failed. Now they are re-oriented.
+  HPDSMT_REQUIRE_DATA(path, "bunny00.off");
+  const LoadedSurface loaded = load_closed_surface(path);
+  SamplingOptions options;
+  options.seed = 3;
+  const SamplingResult sampling = sample_hierarchy(loaded.mesh, options);
+  const RestrictedDelaunayResult r = restricted_delaunay(loaded.mesh, positions(sampling));
+  std::printf("[rdt] bunny00 seed 3: %zu triangles, %zu re-oriented\n", r.triangulation.triangles.size(),
+              r.reoriented_triangles);
+  expect_homeomorphic(r, 0);
+  EXPECT_LT(r.reoriented_triangles, r.triangulation.triangles.size() / 1000) << "a repair, not a re-orientation";
+  const double surface_volume = signed_volume6(loaded.mesh.to_soup());
+  EXPECT_GT(signed_volume6(r.triangulation) * surface_volume, 0.0) << "the RDT follows the surface's orientation";
+}

@@ -58,11 +58,18 @@ struct TopologyReport {
 /// Analyzes any soup (non-manifold, open, inconsistent); never throws on bad topology.
 [[nodiscard]] TopologyReport analyze_topology(const TriangleSoup& soup);
 
-/// Throws TopologyError naming `what` (e.g. the file) and every contract violation when the
-/// soup is not a closed, connected, consistently oriented 2-manifold.
 /// Drops the points no triangle uses and renumbers the triangles; returns how many went.
 std::size_t remove_isolated_vertices(TriangleSoup& soup);
 
+/// Orients a soup whose every edge has exactly two triangles consistently, flipping as few
+/// triangles as possible per connected component (the majority keeps its orientation; ties
+/// keep the orientation of the component's first triangle). Returns the number of triangles
+/// flipped, or nullopt, leaving the soup untouched, when an edge has another number of
+/// triangles or a component is not orientable.
+[[nodiscard]] std::optional<std::size_t> orient_consistently(TriangleSoup& soup);
+
+/// Throws TopologyError naming `what` (e.g. the file) and every contract violation when the
+/// soup is not a closed, connected, consistently oriented 2-manifold.
 void require_closed_manifold(const TopologyReport& report, const std::string& what);
 
 }  // namespace hpdsmt

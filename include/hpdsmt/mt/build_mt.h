@@ -51,6 +51,9 @@ struct BuildStats {
   std::size_t samples = 0;          ///< MT vertices: the graded samples, plus any inserted by recovery
   std::size_t recovery_rounds = 0;  ///< finer levels added by topology recovery (0: not needed)
   std::size_t recovery_inserted = 0;  ///< surface points inserted by it
+  /// T_0's triangles whose normal-based orientation was flipped to their neighbours' (see
+  /// RestrictedDelaunayResult::reoriented_triangles)
+  std::size_t reoriented_triangles = 0;
   std::size_t dense_vertices = 0;
   std::size_t dense_triangles = 0;
   std::size_t removed = 0;

@@ -36,6 +36,9 @@ struct RestrictedDelaunayResult {
   std::size_t dual_edges_tested = 0;     ///< finite Delaunay facets whose dual edge was tested
   std::size_t restricted_triangles = 0;  ///< facets whose dual edge meets the surface
   std::size_t degenerate_dual_edges = 0;  ///< dual segments of zero length (cospherical cells), not restricted
+  /// Triangles whose orientation along the surface normal disagreed with their component's
+  /// consistent orientation, flipped to it (orient_consistently; 0 in the usual case).
+  std::size_t reoriented_triangles = 0;
   std::size_t duplicate_points = 0;  ///< points equal to an earlier one: CGAL keeps one, the others stay isolated
   double seconds = 0;
 };
