@@ -2,9 +2,8 @@
 #include "hpdsmt/extract/extractor.h"
 
 #include <algorithm>
+#include <bit>
 #include <functional>
-#include <optional>
-#include <queue>
 
 namespace hpdsmt {
 
@@ -90,10 +89,13 @@ DynamicExtractor::DynamicExtractor(const MtGraph& graph, const ExtractionFilter&
   applied_ = std::move(e.applied);
   needed_.assign(graph.n_nodes(), 0);
   for (std::uint32_t j = 1; j < graph.drain(); ++j) needed_[j] = is_needed(filter, graph, j) ? 1 : 0;
+  flipped_flag_.assign(graph.n_nodes(), 0);
   alive_ = std::move(e.triangles);
   alive_pos_.assign(graph.mt().triangles.size(), none);
   for (std::uint32_t i = 0; i < alive_.size(); ++i) alive_pos_[alive_[i]] = i;
   mark_.assign(graph.n_nodes(), 0);
+  queue_.assign((graph.n_nodes() + 63) / 64, 0);
+  queue_first_ = queue_.size();
 }
 
 std::vector<std::uint32_t> DynamicExtractor::sorted_triangles() const {
@@ -102,22 +104,43 @@ std::vector<std::uint32_t> DynamicExtractor::sorted_triangles() const {
   return out;
 }
 
-void DynamicExtractor::collect_candidates(const ExtractionFilter& next, bool& full) {
-  candidates_.clear();
+void DynamicExtractor::push(std::uint32_t node) {
+  const std::size_t word = node >> 6;
+  queue_[word] |= std::uint64_t{1} << (node & 63);
+  queue_first_ = std::min(queue_first_, word);
+  queue_last_ = std::max(queue_last_, word);
+}
+
+// Evaluates the needed state of every node that may change under `next` and queues those
+// that changed.
+void DynamicExtractor::test_candidates(const ExtractionFilter& next) {
+  const auto test = [&](std::uint32_t j) {
+    const std::uint8_t now = is_needed(next, *graph_, j) ? 1 : 0;
+    if (now == needed_[j]) return;
+    needed_[j] = now;
+    push(j);
+  };
   // Only the lens changed: a node's needed state can change only where it is in focus
-  // before or after, i.e. within max_node_radius of the old or the new region.
-  full = !(next.uniform_radius == filter_.uniform_radius && next.sample_radius == filter_.sample_radius &&
-           next.view == filter_.view);
-  if (!full) {
-    const double grow = graph_->focus_radius();
-    const Vec3 g{grow, grow, grow};
-    for (const std::optional<Lens>& lens : {std::cref(filter_.lens), std::cref(next.lens)}) {
-      if (lens) graph_->nodes_near_box(lens->bounds_min() - g, lens->bounds_max() + g, candidates_);
-    }
-    candidates_.insert(candidates_.end(), graph_->wide_nodes().begin(), graph_->wide_nodes().end());
+  // before or after, i.e. where its disk meets the old or the new region.
+  last_.full_scan = !(next.uniform_radius == filter_.uniform_radius &&
+                      next.sample_radius == filter_.sample_radius && next.view == filter_.view);
+  last_.nodes_tested = 0;
+  if (last_.full_scan) {
+    for (std::uint32_t j = 1; j < graph_->drain(); ++j) test(j);
+    last_.nodes_tested = graph_->drain() - 1;
     return;
   }
-  for (std::uint32_t j = 1; j < graph_->drain(); ++j) candidates_.push_back(j);
+  candidates_.clear();
+  if (filter_.lens) graph_->nodes_reaching_box(filter_.lens->bounds_min(), filter_.lens->bounds_max(), candidates_);
+  if (next.lens && next.lens != filter_.lens)
+    graph_->nodes_reaching_box(next.lens->bounds_min(), next.lens->bounds_max(), candidates_);
+  ++epoch_;
+  for (std::uint32_t j : candidates_) {
+    if (mark_[j] == epoch_) continue;  // two lens boxes can list a node twice
+    mark_[j] = epoch_;
+    ++last_.nodes_tested;
+    test(j);
+  }
 }
 
 const DynamicExtractor::Update& DynamicExtractor::update(const ExtractionFilter& filter) {
@@ -125,75 +148,57 @@ const DynamicExtractor::Update& DynamicExtractor::update(const ExtractionFilter&
   last_.added.clear();
   last_.removed.clear();
   last_.nodes_applied = last_.nodes_unapplied = 0;
-  collect_candidates(filter, last_.full_scan);
+  test_candidates(filter);
   filter_ = filter;
-
-  // Needed states that change.
-  newly_needed_.clear();
-  newly_free_.clear();
-  ++epoch_;
-  last_.nodes_tested = 0;
-  for (std::uint32_t j : candidates_) {
-    if (mark_[j] == epoch_) continue;  // two lens boxes can list a node twice
-    mark_[j] = epoch_;
-    ++last_.nodes_tested;
-    const std::uint8_t now = is_needed(filter_, *graph_, j) ? 1 : 0;
-    if (now == needed_[j]) continue;
-    needed_[j] = now;
-    (now != 0 ? newly_needed_ : newly_free_).push_back(j);
-  }
   flipped_.clear();
-  unapply_closure();
-  apply_closure();
+  propagate();
   update_triangles();
+  for (std::uint32_t j : flipped_) flipped_flag_[j] = 0;
   return last_;
 }
 
-// Refinement: the front held no needed node, so every node that must leave it descends from
-// (or is) a newly needed applied node.
-void DynamicExtractor::unapply_closure() {
-  ++epoch_;
-  for (std::uint32_t a : newly_needed_) {
-    last_.nodes_unapplied += unapply_descendants(*graph_, a, applied_, mark_, epoch_, stack_, flipped_);
-  }
-}
-
-// Coarsening: a node that must join the front is newly free or has a predecessor that joins
-// it. Popping the smallest index first applies every predecessor before its successors.
-void DynamicExtractor::apply_closure() {
-  std::priority_queue<std::uint32_t, std::vector<std::uint32_t>, std::greater<>> heap(std::greater<>(),
-                                                                                      std::move(newly_free_));
-  while (!heap.empty()) {
-    const std::uint32_t j = heap.top();
-    heap.pop();
-    if (applied_[j] != 0 || needed_[j] != 0) continue;
-    bool ready = true;
-    for (std::uint32_t p : graph_->predecessors(j)) {
-      if (applied_[p] == 0) {
-        ready = false;
-        break;
+// The new applied set: a node is applied when it is not needed and all its predecessors are
+// applied. Only the queued nodes (needed state changed) and the successors of a node that
+// flips can change; taking the queued nodes in increasing index order settles every
+// predecessor before its successors, so each node is evaluated once, from final states. A
+// node that becomes un-applied queues its applied successors (they must follow), one that
+// becomes applied its un-applied, un-needed successors (they may follow); the others keep
+// their state.
+void DynamicExtractor::propagate() {
+  const std::uint32_t drain = graph_->drain();
+  for (std::size_t w = queue_first_; w <= queue_last_ && w < queue_.size(); ++w) {
+    while (queue_[w] != 0) {
+      const auto j = static_cast<std::uint32_t>(w * 64 + static_cast<std::size_t>(std::countr_zero(queue_[w])));
+      queue_[w] &= queue_[w] - 1;
+      std::uint8_t now = needed_[j] == 0 ? 1 : 0;
+      if (now != 0) {
+        for (std::uint32_t p : graph_->predecessors(j)) {
+          if (applied_[p] == 0) {
+            now = 0;
+            break;
+          }
+        }
+      }
+      if (now == applied_[j]) continue;
+      applied_[j] = now;
+      flipped_flag_[j] = 1;
+      flipped_.push_back(j);
+      ++(now != 0 ? last_.nodes_applied : last_.nodes_unapplied);
+      for (std::uint32_t k : graph_->successors(j)) {
+        if (k != drain && applied_[k] != now && (now == 0 || needed_[k] == 0)) push(k);
       }
     }
-    if (!ready) continue;
-    applied_[j] = 1;
-    flipped_.push_back(j);
-    ++last_.nodes_applied;
-    for (std::uint32_t k : graph_->successors(j)) {
-      if (k != graph_->drain() && applied_[k] == 0 && needed_[k] == 0) heap.push(k);
-    }
   }
-  newly_free_ = {};
+  queue_first_ = queue_.size();
+  queue_last_ = 0;
 }
 
-// The triangles whose state can change are those created or destroyed by a flipped node;
-// each is set from the final node states, so the lists hold net changes only.
+// Only the triangles created or destroyed by a flipped node can change. Each is handled once:
+// by its creator when that flipped, else by its destroyer; its state before and after comes
+// from the node flags (a flipped node's old state is the opposite of its new one), so the
+// lists hold net changes only and alive_pos_ is touched only for them.
 void DynamicExtractor::update_triangles() {
-  const MultiTriangulation& mt = graph_->mt();
-  const auto refresh = [&](std::uint32_t t) {
-    const MtTriangle& tri = mt.triangles[t];
-    const bool alive = applied_[tri.creator] != 0 && applied_[tri.destroyer] == 0;
-    const bool was = alive_pos_[t] != none;
-    if (alive == was) return;
+  const auto set_alive = [&](std::uint32_t t, bool alive) {
     if (alive) {
       alive_pos_[t] = static_cast<std::uint32_t>(alive_.size());
       alive_.push_back(t);
@@ -208,8 +213,21 @@ void DynamicExtractor::update_triangles() {
     }
   };
   for (std::uint32_t j : flipped_) {
-    for (std::uint32_t t : graph_->created(j)) refresh(t);
-    for (std::uint32_t t : graph_->floor(j)) refresh(t);
+    const bool now_j = applied_[j] != 0;
+    const std::span<const std::uint32_t> created = graph_->created(j), destroyers = graph_->created_destroyers(j);
+    for (std::size_t i = 0; i < created.size(); ++i) {
+      const std::uint32_t d = destroyers[i];
+      const bool now_d = applied_[d] != 0, old_d = now_d != (flipped_flag_[d] != 0);
+      const bool was = !now_j && !old_d, alive = now_j && !now_d;
+      if (was != alive) set_alive(created[i], alive);
+    }
+    const std::span<const std::uint32_t> floor = graph_->floor(j), creators = graph_->floor_creators(j);
+    for (std::size_t i = 0; i < floor.size(); ++i) {
+      const std::uint32_t c = creators[i];
+      // A creator that flipped too handled the triangle; one that did not keeps its state.
+      if (flipped_flag_[c] != 0 || applied_[c] == 0) continue;
+      set_alive(floor[i], !now_j);
+    }
   }
 }
 

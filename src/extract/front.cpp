@@ -58,6 +58,10 @@ MtGraph::MtGraph(const MultiTriangulation& mt) : mt_(&mt) {
   pairs.clear();
   for (std::uint32_t t = 0; t < mt.triangles.size(); ++t) pairs.emplace_back(mt.triangles[t].destroyer, t);
   build_csr(n, pairs, floor_first_, floor_);
+  created_other_.resize(created_.size());
+  for (std::size_t i = 0; i < created_.size(); ++i) created_other_[i] = mt.triangles[created_[i]].destroyer;
+  floor_other_.resize(floor_.size());
+  for (std::size_t i = 0; i < floor_.size(); ++i) floor_other_[i] = mt.triangles[floor_[i]].creator;
 
   node_position_.assign(n, Vec3{});
   node_radius_.assign(n, 0.0);
@@ -67,14 +71,6 @@ MtGraph::MtGraph(const MultiTriangulation& mt) : mt_(&mt) {
     node_position_[j] = mt.samples[s].position;
     node_radius_[j] = mt.samples[s].radius;
     max_node_radius_ = std::max(max_node_radius_, node_radius_[j]);
-  }
-  {
-    std::vector<double> radii(node_radius_.begin(), node_radius_.end());
-    std::sort(radii.begin(), radii.end(), std::greater<>());
-    focus_radius_ = radii.empty() ? 0.0 : radii[std::min<std::size_t>(radii.size() - 1, radii.size() / 32)];
-    for (std::uint32_t j = 1; j + 1 < n; ++j) {
-      if (node_radius_[j] > focus_radius_) wide_nodes_.push_back(j);
-    }
   }
   std::uint32_t finest = 0;
   for (const MtSample& s : mt.samples) finest = std::max(finest, s.level);
@@ -96,56 +92,87 @@ MtGraph::MtGraph(const MultiTriangulation& mt) : mt_(&mt) {
     }
   }
 
-  // Grid: about two node samples per cell on average.
-  const std::uint32_t inner = n > 2 ? n - 2 : 0;
-  Vec3 lo{}, hi{};
-  if (inner > 0) {
-    lo = hi = node_position_[1];
-    for (std::uint32_t j = 1; j + 1 < n; ++j) {
-      lo = component_min(lo, node_position_[j]);
-      hi = component_max(hi, node_position_[j]);
+  // Grids: band b holds the nodes of radius in (max / 2^(b+1), max / 2^b] (the last band also
+  // every smaller radius), each band's grid about two node samples per cell on average.
+  constexpr std::uint32_t max_bands = 24;
+  std::vector<std::uint32_t> band_of(n, 0);
+  std::vector<std::uint32_t> band_count;
+  for (std::uint32_t j = 1; j + 1 < n; ++j) {
+    std::uint32_t b = max_bands - 1;
+    if (node_radius_[j] > 0.0) {
+      const double octaves = std::floor(std::log2(max_node_radius_ / node_radius_[j]));
+      b = static_cast<std::uint32_t>(std::clamp(octaves, 0.0, static_cast<double>(max_bands - 1)));
     }
+    band_of[j] = b;
+    if (band_count.size() <= b) band_count.resize(b + 1, 0);
+    ++band_count[b];
   }
-  const Vec3 extent = hi - lo;
-  const double longest = std::max({extent.x, extent.y, extent.z, 1e-300});
-  const double volume = std::max(extent.x, longest * 1e-3) * std::max(extent.y, longest * 1e-3) *
-                        std::max(extent.z, longest * 1e-3);
-  grid_cell_ = std::max(std::cbrt(volume / std::max(1.0, inner / 2.0)), longest / 1024.0);
-  grid_lo_ = lo;
-  grid_hi_ = hi;
-  for (int a = 0; a < 3; ++a) {
-    grid_dims_[a] = static_cast<std::uint32_t>(std::min(1024.0, std::floor(extent[a] / grid_cell_) + 1.0));
+  bands_.assign(band_count.size(), GridBand{});
+  std::vector<std::uint8_t> seen(bands_.size(), 0);
+  for (std::uint32_t j = 1; j + 1 < n; ++j) {
+    GridBand& band = bands_[band_of[j]];
+    if (seen[band_of[j]] == 0) {
+      band.lo = band.hi = node_position_[j];
+      seen[band_of[j]] = 1;
+    }
+    band.lo = component_min(band.lo, node_position_[j]);
+    band.hi = component_max(band.hi, node_position_[j]);
+    band.reach = std::max(band.reach, node_radius_[j]);
   }
-  const auto cell_of = [&](const Vec3& p) {
+  std::uint32_t cells = 0;
+  for (std::uint32_t b = 0; b < bands_.size(); ++b) {
+    GridBand& band = bands_[b];
+    const Vec3 extent = band.hi - band.lo;
+    const double longest = std::max({extent.x, extent.y, extent.z, 1e-300});
+    const double volume = std::max(extent.x, longest * 1e-3) * std::max(extent.y, longest * 1e-3) *
+                          std::max(extent.z, longest * 1e-3);
+    band.cell = std::max(std::cbrt(volume / std::max(1.0, band_count[b] / 2.0)), longest / 1024.0);
+    for (int a = 0; a < 3; ++a) {
+      band.dims[a] = static_cast<std::uint32_t>(std::min(1024.0, std::floor(extent[a] / band.cell) + 1.0));
+    }
+    band.nodes = band_count[b];
+    band.first_cell = cells;
+    cells += band.nodes == 0 ? 0 : band.dims[0] * band.dims[1] * band.dims[2];
+  }
+  const auto cell_of = [&](const GridBand& band, const Vec3& p) {
     std::array<std::uint32_t, 3> c{};
     for (int a = 0; a < 3; ++a) {
-      const double f = std::floor((p[a] - grid_lo_[a]) / grid_cell_);
-      c[a] = static_cast<std::uint32_t>(std::clamp(f, 0.0, static_cast<double>(grid_dims_[a] - 1)));
+      const double f = std::floor((p[a] - band.lo[a]) / band.cell);
+      c[a] = static_cast<std::uint32_t>(std::clamp(f, 0.0, static_cast<double>(band.dims[a] - 1)));
     }
-    return (c[2] * grid_dims_[1] + c[1]) * grid_dims_[0] + c[0];
+    return band.first_cell + (c[2] * band.dims[1] + c[1]) * band.dims[0] + c[0];
   };
   pairs.clear();
-  for (std::uint32_t j = 1; j + 1 < n; ++j) pairs.emplace_back(cell_of(node_position_[j]), j);
-  build_csr(grid_dims_[0] * grid_dims_[1] * grid_dims_[2], pairs, cell_first_, cell_nodes_);
+  for (std::uint32_t j = 1; j + 1 < n; ++j) pairs.emplace_back(cell_of(bands_[band_of[j]], node_position_[j]), j);
+  build_csr(cells, pairs, cell_first_, cell_nodes_);
 }
 
-void MtGraph::nodes_near_box(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const {
-  std::array<std::uint32_t, 3> c0{}, c1{};
-  for (int a = 0; a < 3; ++a) {
-    const double max_cell = static_cast<double>(grid_dims_[a] - 1);
-    const double f0 = std::floor((lo[a] - grid_lo_[a]) / grid_cell_);
-    const double f1 = std::floor((hi[a] - grid_lo_[a]) / grid_cell_);
-    // Every node lies in [grid_lo_, grid_hi_]; the last cell also holds any node beyond the
-    // capped grid, so only a box entirely outside that range can be skipped.
-    if (hi[a] < grid_lo_[a] || lo[a] > grid_hi_[a]) return;
-    c0[a] = static_cast<std::uint32_t>(std::clamp(f0, 0.0, max_cell));
-    c1[a] = static_cast<std::uint32_t>(std::clamp(f1, 0.0, max_cell));
-  }
-  for (std::uint32_t z = c0[2]; z <= c1[2]; ++z) {
-    for (std::uint32_t y = c0[1]; y <= c1[1]; ++y) {
-      const std::uint32_t row = (z * grid_dims_[1] + y) * grid_dims_[0];
-      out.insert(out.end(), cell_nodes_.begin() + cell_first_[row + c0[0]],
-                 cell_nodes_.begin() + cell_first_[row + c1[0] + 1]);
+void MtGraph::nodes_near_box(const Vec3& lo, const Vec3& hi, bool grow_by_radius,
+                             std::vector<std::uint32_t>& out) const {
+  for (const GridBand& band : bands_) {
+    if (band.nodes == 0) continue;
+    const double grow = grow_by_radius ? band.reach : 0.0;
+    std::array<std::uint32_t, 3> c0{}, c1{};
+    bool outside = false;
+    for (int a = 0; a < 3; ++a) {
+      const double l = lo[a] - grow, h = hi[a] + grow;
+      // Every node of the band lies in [band.lo, band.hi]; the last cell also holds any node
+      // beyond the capped grid, so only a box entirely outside that range can be skipped.
+      if (h < band.lo[a] || l > band.hi[a]) {
+        outside = true;
+        break;
+      }
+      const double max_cell = static_cast<double>(band.dims[a] - 1);
+      c0[a] = static_cast<std::uint32_t>(std::clamp(std::floor((l - band.lo[a]) / band.cell), 0.0, max_cell));
+      c1[a] = static_cast<std::uint32_t>(std::clamp(std::floor((h - band.lo[a]) / band.cell), 0.0, max_cell));
+    }
+    if (outside) continue;
+    for (std::uint32_t z = c0[2]; z <= c1[2]; ++z) {
+      for (std::uint32_t y = c0[1]; y <= c1[1]; ++y) {
+        const std::uint32_t row = band.first_cell + (z * band.dims[1] + y) * band.dims[0];
+        out.insert(out.end(), cell_nodes_.begin() + cell_first_[row + c0[0]],
+                   cell_nodes_.begin() + cell_first_[row + c1[0] + 1]);
+      }
     }
   }
 }

@@ -39,20 +39,20 @@ struct Extraction {
                                         const StaticExtractionOptions& options = {});
 
 /// Keeps a front and moves it when the filter changes, touching only what changes: only the
-/// nodes whose needed state may change are tested (those near the old and the new lens when
-/// only the lens moved; all nodes otherwise), and only the nodes whose state flips and their
-/// triangles are touched. After every update the front equals extract_static's for the same
-/// filter.
+/// nodes whose needed state may change are tested (those whose disk can meet the old or the
+/// new lens when only the lens moved; all nodes otherwise), and only the nodes whose state
+/// flips and their triangles are touched. After every update the front equals
+/// extract_static's for the same filter. No allocation once the scratch arrays have grown.
 class DynamicExtractor {
  public:
   struct Update {
     /// Triangles in the new front and not in the old, and the reverse; each listed once, in
-    /// the order of the node flips (deterministic, not sorted).
+    /// the order of the flipped nodes (ascending index; deterministic, not sorted).
     std::vector<std::uint32_t> added;
     std::vector<std::uint32_t> removed;
     std::size_t nodes_tested = 0;     ///< nodes whose needed state was evaluated
-    std::size_t nodes_applied = 0;    ///< coarsening steps
-    std::size_t nodes_unapplied = 0;  ///< refinement steps
+    std::size_t nodes_applied = 0;    ///< nodes that joined the applied set (coarsening)
+    std::size_t nodes_unapplied = 0;  ///< nodes that left it (refinement)
     bool full_scan = false;           ///< every node was tested (not only a lens move)
   };
 
@@ -71,21 +71,26 @@ class DynamicExtractor {
   [[nodiscard]] std::vector<std::uint32_t> sorted_triangles() const;
 
  private:
-  void collect_candidates(const ExtractionFilter& next, bool& full);
-  void unapply_closure();
-  void apply_closure();
+  void test_candidates(const ExtractionFilter& next);
+  void push(std::uint32_t node);
+  void propagate();
   void update_triangles();
 
   const MtGraph* graph_;
   ExtractionFilter filter_;
   std::vector<std::uint8_t> applied_;
   std::vector<std::uint8_t> needed_;
-  std::vector<std::uint32_t> alive_;      // triangles of the front
-  std::vector<std::uint32_t> alive_pos_;  // per triangle: index into alive_, or invalid
-  std::vector<std::uint32_t> mark_;       // per node: epoch of the last visit
+  std::vector<std::uint8_t> flipped_flag_;  // per node: 1 while it is in flipped_
+  std::vector<std::uint32_t> alive_;        // triangles of the front
+  std::vector<std::uint32_t> alive_pos_;    // per triangle: index into alive_, or invalid
+  std::vector<std::uint32_t> mark_;         // per node: epoch of the last test
   std::uint32_t epoch_ = 0;
+  // Nodes to (re)evaluate, one bit per node: the walk only ever adds nodes above the one it
+  // takes, so taking the lowest set bit is a monotone priority queue without a heap.
+  std::vector<std::uint64_t> queue_;
+  std::size_t queue_first_ = 0, queue_last_ = 0;  // words that may hold a bit: [first, last]
   // Scratch reused between updates.
-  std::vector<std::uint32_t> candidates_, newly_needed_, newly_free_, flipped_, stack_;
+  std::vector<std::uint32_t> candidates_, flipped_;
   Update last_;
 };
 

@@ -23,9 +23,9 @@
 namespace hpdsmt {
 
 /// The DAG of an MT indexed for walking fronts: predecessors, successors, the triangles each
-/// node creates and destroys (flat CSR arrays), per-node sample data, the radius of every
-/// level and a uniform grid over the node samples for focus queries. Keeps a reference to the
-/// MT, which must outlive it and not change.
+/// node creates and destroys (flat CSR arrays, each triangle beside the node at its other
+/// end), per-node sample data, the radius of every level and uniform grids over the node
+/// samples for focus queries. Keeps a reference to the MT, which must outlive it and not change.
 class MtGraph {
  public:
   /// Throws InvalidArgument when the MT has fewer than two nodes or an index out of range.
@@ -50,15 +50,19 @@ class MtGraph {
   [[nodiscard]] std::span<const std::uint32_t> floor(std::uint32_t node) const {
     return span(floor_, floor_first_, node);
   }
+  /// Parallel to created() / floor(): the destroyer of each created triangle and the creator
+  /// of each floor triangle (so that a walk over a node's triangles reads no MtTriangle).
+  [[nodiscard]] std::span<const std::uint32_t> created_destroyers(std::uint32_t node) const {
+    return span(created_other_, created_first_, node);
+  }
+  [[nodiscard]] std::span<const std::uint32_t> floor_creators(std::uint32_t node) const {
+    return span(floor_other_, floor_first_, node);
+  }
 
   /// Position and radius of the sample a node removes (root and drain: origin, 0).
   [[nodiscard]] const Vec3& position(std::uint32_t node) const { return node_position_[node]; }
   [[nodiscard]] double radius(std::uint32_t node) const { return node_radius_[node]; }
   [[nodiscard]] double max_node_radius() const { return max_node_radius_; }
-  /// Focus queries: the few nodes of largest radius (at most 1/32 of them, the coarse levels)
-  /// are always tested; the others lie within focus_radius() of the region they can meet.
-  [[nodiscard]] double focus_radius() const { return focus_radius_; }
-  [[nodiscard]] const std::vector<std::uint32_t>& wide_nodes() const { return wide_nodes_; }
 
   /// Radius of each level, index = level (entry 0 unused, 0.0): the samples' radius, or for a
   /// level that added no sample the geometric progression through the other levels.
@@ -68,30 +72,45 @@ class MtGraph {
   }
 
   /// Appends the non-root, non-drain nodes whose sample lies in the box [lo, hi] (a superset:
-  /// every node of the grid cells the box meets), ascending within each cell.
-  void nodes_near_box(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const;
+  /// every node of the grid cells the box meets), each once.
+  void nodes_near_box(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const {
+    nodes_near_box(lo, hi, false, out);
+  }
+  /// Appends the non-root, non-drain nodes whose disk can meet the box [lo, hi]: a superset,
+  /// each once, of the nodes j with distance(position(j), box) <= radius(j), i.e. of the nodes
+  /// a focus region inside the box puts in focus.
+  void nodes_reaching_box(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const {
+    nodes_near_box(lo, hi, true, out);
+  }
 
  private:
   static std::span<const std::uint32_t> span(const std::vector<std::uint32_t>& data,
                                              const std::vector<std::uint32_t>& first, std::uint32_t i) {
     return {data.data() + first[i], first[i + 1] - first[i]};
   }
+  void nodes_near_box(const Vec3& lo, const Vec3& hi, bool grow_by_radius, std::vector<std::uint32_t>& out) const;
 
   const MultiTriangulation* mt_;
   std::vector<std::uint32_t> pred_first_, pred_;
   std::vector<std::uint32_t> succ_first_, succ_;
-  std::vector<std::uint32_t> created_first_, created_;
-  std::vector<std::uint32_t> floor_first_, floor_;
+  std::vector<std::uint32_t> created_first_, created_, created_other_;
+  std::vector<std::uint32_t> floor_first_, floor_, floor_other_;
   std::vector<Vec3> node_position_;
   std::vector<double> node_radius_;
   double max_node_radius_ = 0.0;
-  double focus_radius_ = 0.0;
-  std::vector<std::uint32_t> wide_nodes_;  // radius > focus_radius_, ascending
   std::vector<double> level_radii_;
-  // Uniform grid over the node samples.
-  Vec3 grid_lo_, grid_hi_;
-  double grid_cell_ = 1.0;
-  std::array<std::uint32_t, 3> grid_dims_{1, 1, 1};
+  // One uniform grid over the node samples per radius band (radii within a factor of 2), so
+  // that a focus query grows the box by each band's own largest radius; all the bands' cells
+  // in one CSR.
+  struct GridBand {
+    double reach = 0.0;  // largest node radius of the band
+    Vec3 lo{}, hi{};     // bounding box of its samples
+    double cell = 1.0;
+    std::array<std::uint32_t, 3> dims{1, 1, 1};
+    std::uint32_t nodes = 0;
+    std::uint32_t first_cell = 0;
+  };
+  std::vector<GridBand> bands_;
   std::vector<std::uint32_t> cell_first_, cell_nodes_;
 };
 
