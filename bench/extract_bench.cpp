@@ -108,7 +108,7 @@ void dynamic_lens_step(benchmark::State& state) {
     return;
   }
   hpdsmt::DynamicExtractor dyn(*m.graph, lens_filter(m, 0.0));
-  std::size_t changed = 0, tested = 0;
+  std::size_t changed = 0, tested = 0, flipped = 0;
   int step = 0;
   for (auto _ : state) {
     ++step;
@@ -118,11 +118,16 @@ void dynamic_lens_step(benchmark::State& state) {
     const auto& u = dyn.update(lens_filter(m, s));
     changed += u.added.size() + u.removed.size();
     tested += u.nodes_tested;
+    flipped += u.nodes_applied + u.nodes_unapplied;
   }
   const auto n = static_cast<double>(state.iterations());
   state.counters["front_triangles"] = static_cast<double>(dyn.triangles().size());
   state.counters["changed_triangles/step"] = static_cast<double>(changed) / n;
   state.counters["nodes_tested/step"] = static_cast<double>(tested) / n;
+  state.counters["nodes_flipped/step"] = static_cast<double>(flipped) / n;
+  // CPU time per changed triangle (the rate of changed triangles, inverted).
+  state.counters["cpu_per_changed_triangle"] = benchmark::Counter(
+      static_cast<double>(changed), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["nodes"] = static_cast<double>(m.graph->n_nodes());
 }
 

@@ -87,9 +87,11 @@ DynamicExtractor::DynamicExtractor(const MtGraph& graph, const ExtractionFilter&
     : graph_(&graph), filter_(filter) {
   Extraction e = extract_static(graph, filter);
   applied_ = std::move(e.applied);
-  needed_.assign(graph.n_nodes(), 0);
-  for (std::uint32_t j = 1; j < graph.drain(); ++j) needed_[j] = is_needed(filter, graph, j) ? 1 : 0;
-  flipped_flag_.assign(graph.n_nodes(), 0);
+  state_.assign(graph.n_nodes(), 0);
+  for (std::uint32_t j = 0; j < graph.n_nodes(); ++j) {
+    const bool needed = j != 0 && j != graph.drain() && is_needed(filter, graph, j);
+    state_[j] = static_cast<std::uint8_t>((applied_[j] != 0 ? applied_bit : 0) | (needed ? needed_bit : 0));
+  }
   alive_ = std::move(e.triangles);
   alive_pos_.assign(graph.mt().triangles.size(), none);
   for (std::uint32_t i = 0; i < alive_.size(); ++i) alive_pos_[alive_[i]] = i;
@@ -115,9 +117,9 @@ void DynamicExtractor::push(std::uint32_t node) {
 // that changed.
 void DynamicExtractor::test_candidates(const ExtractionFilter& next) {
   const auto test = [&](std::uint32_t j) {
-    const std::uint8_t now = is_needed(next, *graph_, j) ? 1 : 0;
-    if (now == needed_[j]) return;
-    needed_[j] = now;
+    const bool now = is_needed(next, *graph_, j);
+    if (now == ((state_[j] & needed_bit) != 0)) return;
+    state_[j] ^= needed_bit;
     push(j);
   };
   // Only the lens changed: a node's needed state can change only where it is in focus
@@ -153,7 +155,7 @@ const DynamicExtractor::Update& DynamicExtractor::update(const ExtractionFilter&
   flipped_.clear();
   propagate();
   update_triangles();
-  for (std::uint32_t j : flipped_) flipped_flag_[j] = 0;
+  for (std::uint32_t j : flipped_) state_[j] &= static_cast<std::uint8_t>(~flipped_bit);
   return last_;
 }
 
@@ -166,26 +168,31 @@ const DynamicExtractor::Update& DynamicExtractor::update(const ExtractionFilter&
 // their state.
 void DynamicExtractor::propagate() {
   const std::uint32_t drain = graph_->drain();
+  std::uint8_t* state = state_.data();
   for (std::size_t w = queue_first_; w <= queue_last_ && w < queue_.size(); ++w) {
     while (queue_[w] != 0) {
       const auto j = static_cast<std::uint32_t>(w * 64 + static_cast<std::size_t>(std::countr_zero(queue_[w])));
       queue_[w] &= queue_[w] - 1;
-      std::uint8_t now = needed_[j] == 0 ? 1 : 0;
-      if (now != 0) {
+      bool now = (state[j] & needed_bit) == 0;
+      if (now) {
         for (std::uint32_t p : graph_->predecessors(j)) {
-          if (applied_[p] == 0) {
-            now = 0;
+          if ((state[p] & applied_bit) == 0) {
+            now = false;
             break;
           }
         }
       }
-      if (now == applied_[j]) continue;
-      applied_[j] = now;
-      flipped_flag_[j] = 1;
+      if (now == ((state[j] & applied_bit) != 0)) continue;
+      state[j] ^= applied_bit | flipped_bit;
+      applied_[j] = now ? 1 : 0;
       flipped_.push_back(j);
-      ++(now != 0 ? last_.nodes_applied : last_.nodes_unapplied);
+      ++(now ? last_.nodes_applied : last_.nodes_unapplied);
+      // Un-applied: its applied successors follow. Applied: its un-applied, un-needed
+      // successors may.
+      const std::uint8_t follow = now ? 0 : applied_bit;
+      const std::uint8_t mask = now ? applied_bit | needed_bit : applied_bit;
       for (std::uint32_t k : graph_->successors(j)) {
-        if (k != drain && applied_[k] != now && (now == 0 || needed_[k] == 0)) push(k);
+        if (k != drain && (state[k] & mask) == follow) push(k);
       }
     }
   }
@@ -198,6 +205,7 @@ void DynamicExtractor::propagate() {
 // from the node flags (a flipped node's old state is the opposite of its new one), so the
 // lists hold net changes only and alive_pos_ is touched only for them.
 void DynamicExtractor::update_triangles() {
+  const std::uint8_t* state = state_.data();
   const auto set_alive = [&](std::uint32_t t, bool alive) {
     if (alive) {
       alive_pos_[t] = static_cast<std::uint32_t>(alive_.size());
@@ -213,20 +221,18 @@ void DynamicExtractor::update_triangles() {
     }
   };
   for (std::uint32_t j : flipped_) {
-    const bool now_j = applied_[j] != 0;
+    const bool now_j = (state[j] & applied_bit) != 0;
     const std::span<const std::uint32_t> created = graph_->created(j), destroyers = graph_->created_destroyers(j);
     for (std::size_t i = 0; i < created.size(); ++i) {
-      const std::uint32_t d = destroyers[i];
-      const bool now_d = applied_[d] != 0, old_d = now_d != (flipped_flag_[d] != 0);
+      const std::uint8_t d = state[destroyers[i]];
+      const bool now_d = (d & applied_bit) != 0, old_d = now_d != ((d & flipped_bit) != 0);
       const bool was = !now_j && !old_d, alive = now_j && !now_d;
       if (was != alive) set_alive(created[i], alive);
     }
     const std::span<const std::uint32_t> floor = graph_->floor(j), creators = graph_->floor_creators(j);
     for (std::size_t i = 0; i < floor.size(); ++i) {
-      const std::uint32_t c = creators[i];
       // A creator that flipped too handled the triangle; one that did not keeps its state.
-      if (flipped_flag_[c] != 0 || applied_[c] == 0) continue;
-      set_alive(floor[i], !now_j);
+      if ((state[creators[i]] & (applied_bit | flipped_bit)) == applied_bit) set_alive(floor[i], !now_j);
     }
   }
 }

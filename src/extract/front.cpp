@@ -38,9 +38,10 @@ MtGraph::MtGraph(const MultiTriangulation& mt) : mt_(&mt) {
       throw InvalidArgument("MtGraph: an arc is out of range or backwards");
     pairs.emplace_back(a.from, a.to);
   }
-  build_csr(n, pairs, succ_first_, succ_);
+  std::vector<std::uint32_t> succ_first, succ, pred_first, pred, created_first, created, floor_first, floor;
+  build_csr(n, pairs, succ_first, succ);
   for (auto& p : pairs) std::swap(p.first, p.second);
-  build_csr(n, pairs, pred_first_, pred_);
+  build_csr(n, pairs, pred_first, pred);
 
   pairs.clear();
   pairs.reserve(mt.triangles.size());
@@ -54,14 +55,31 @@ MtGraph::MtGraph(const MultiTriangulation& mt) : mt_(&mt) {
     }
     pairs.emplace_back(tri.creator, t);
   }
-  build_csr(n, pairs, created_first_, created_);
+  build_csr(n, pairs, created_first, created);
   pairs.clear();
   for (std::uint32_t t = 0; t < mt.triangles.size(); ++t) pairs.emplace_back(mt.triangles[t].destroyer, t);
-  build_csr(n, pairs, floor_first_, floor_);
-  created_other_.resize(created_.size());
-  for (std::size_t i = 0; i < created_.size(); ++i) created_other_[i] = mt.triangles[created_[i]].destroyer;
-  floor_other_.resize(floor_.size());
-  for (std::size_t i = 0; i < floor_.size(); ++i) floor_other_[i] = mt.triangles[floor_[i]].creator;
+  build_csr(n, pairs, floor_first, floor);
+  pairs = {};
+
+  links_.resize(n);
+  links_data_.reserve(pred.size() + succ.size() + 2 * created.size() + 2 * floor.size());
+  const auto append = [&](const std::vector<std::uint32_t>& first, const std::vector<std::uint32_t>& data,
+                          std::uint32_t j) {
+    links_data_.insert(links_data_.end(), data.begin() + first[j], data.begin() + first[j + 1]);
+    return first[j + 1] - first[j];
+  };
+  for (std::uint32_t j = 0; j < n; ++j) {
+    NodeLinks& l = links_[j];
+    l.first = links_data_.size();
+    l.predecessors = append(pred_first, pred, j);
+    l.successors = append(succ_first, succ, j);
+    l.created = append(created_first, created, j);
+    for (std::uint32_t i = created_first[j]; i < created_first[j + 1]; ++i)
+      links_data_.push_back(mt.triangles[created[i]].destroyer);
+    l.floor = append(floor_first, floor, j);
+    for (std::uint32_t i = floor_first[j]; i < floor_first[j + 1]; ++i)
+      links_data_.push_back(mt.triangles[floor[i]].creator);
+  }
 
   node_position_.assign(n, Vec3{});
   node_radius_.assign(n, 0.0);

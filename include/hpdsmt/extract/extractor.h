@@ -78,9 +78,10 @@ class DynamicExtractor {
 
   const MtGraph* graph_;
   ExtractionFilter filter_;
-  std::vector<std::uint8_t> applied_;
-  std::vector<std::uint8_t> needed_;
-  std::vector<std::uint8_t> flipped_flag_;  // per node: 1 while it is in flipped_
+  std::vector<std::uint8_t> applied_;  // per node: 1 when applied (what applied() shows)
+  // Per node, what the walk reads, in one byte: applied, needed, and flipped by this update.
+  static constexpr std::uint8_t applied_bit = 1, needed_bit = 2, flipped_bit = 4;
+  std::vector<std::uint8_t> state_;
   std::vector<std::uint32_t> alive_;        // triangles of the front
   std::vector<std::uint32_t> alive_pos_;    // per triangle: index into alive_, or invalid
   std::vector<std::uint32_t> mark_;         // per node: epoch of the last test

@@ -23,8 +23,8 @@
 namespace hpdsmt {
 
 /// The DAG of an MT indexed for walking fronts: predecessors, successors, the triangles each
-/// node creates and destroys (flat CSR arrays, each triangle beside the node at its other
-/// end), per-node sample data, the radius of every level and uniform grids over the node
+/// node creates and destroys with the node at each triangle's other end (one flat array, each
+/// node's lists side by side so that a walk reads one block per node), per-node sample data, the radius of every level and uniform grids over the node
 /// samples for focus queries. Keeps a reference to the MT, which must outlive it and not change.
 class MtGraph {
  public:
@@ -37,26 +37,33 @@ class MtGraph {
 
   /// Nodes that create a triangle of this node's floor (arcs into it), ascending.
   [[nodiscard]] std::span<const std::uint32_t> predecessors(std::uint32_t node) const {
-    return span(pred_, pred_first_, node);
+    const NodeLinks& l = links_[node];
+    return {links_data_.data() + l.first, l.predecessors};
   }
   /// Nodes that destroy a triangle this node creates (arcs out of it), ascending.
   [[nodiscard]] std::span<const std::uint32_t> successors(std::uint32_t node) const {
-    return span(succ_, succ_first_, node);
+    const NodeLinks& l = links_[node];
+    return {links_data_.data() + l.first + l.predecessors, l.successors};
   }
   /// Triangles the node creates / destroys (its floor), ascending.
   [[nodiscard]] std::span<const std::uint32_t> created(std::uint32_t node) const {
-    return span(created_, created_first_, node);
+    const NodeLinks& l = links_[node];
+    return {links_data_.data() + l.first + l.predecessors + l.successors, l.created};
   }
   [[nodiscard]] std::span<const std::uint32_t> floor(std::uint32_t node) const {
-    return span(floor_, floor_first_, node);
+    const NodeLinks& l = links_[node];
+    return {links_data_.data() + l.first + l.predecessors + l.successors + 2 * std::size_t{l.created}, l.floor};
   }
   /// Parallel to created() / floor(): the destroyer of each created triangle and the creator
   /// of each floor triangle (so that a walk over a node's triangles reads no MtTriangle).
   [[nodiscard]] std::span<const std::uint32_t> created_destroyers(std::uint32_t node) const {
-    return span(created_other_, created_first_, node);
+    const NodeLinks& l = links_[node];
+    return {links_data_.data() + l.first + l.predecessors + l.successors + l.created, l.created};
   }
   [[nodiscard]] std::span<const std::uint32_t> floor_creators(std::uint32_t node) const {
-    return span(floor_other_, floor_first_, node);
+    const NodeLinks& l = links_[node];
+    return {links_data_.data() + l.first + l.predecessors + l.successors + 2 * std::size_t{l.created} + l.floor,
+            l.floor};
   }
 
   /// Position and radius of the sample a node removes (root and drain: origin, 0).
@@ -84,17 +91,17 @@ class MtGraph {
   }
 
  private:
-  static std::span<const std::uint32_t> span(const std::vector<std::uint32_t>& data,
-                                             const std::vector<std::uint32_t>& first, std::uint32_t i) {
-    return {data.data() + first[i], first[i + 1] - first[i]};
-  }
   void nodes_near_box(const Vec3& lo, const Vec3& hi, bool grow_by_radius, std::vector<std::uint32_t>& out) const;
 
   const MultiTriangulation* mt_;
-  std::vector<std::uint32_t> pred_first_, pred_;
-  std::vector<std::uint32_t> succ_first_, succ_;
-  std::vector<std::uint32_t> created_first_, created_, created_other_;
-  std::vector<std::uint32_t> floor_first_, floor_, floor_other_;
+  // Node j's block in links_data_ from links_[j].first: its predecessors, successors, created
+  // triangles, their destroyers, floor triangles, their creators.
+  struct NodeLinks {
+    std::size_t first = 0;
+    std::uint32_t predecessors = 0, successors = 0, created = 0, floor = 0;
+  };
+  std::vector<NodeLinks> links_;
+  std::vector<std::uint32_t> links_data_;
   std::vector<Vec3> node_position_;
   std::vector<double> node_radius_;
   double max_node_radius_ = 0.0;
