@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <bit>
 #include <functional>
+#include <optional>
 
 namespace hpdsmt {
 
@@ -88,14 +89,11 @@ DynamicExtractor::DynamicExtractor(const MtGraph& graph, const ExtractionFilter&
   Extraction e = extract_static(graph, filter);
   applied_ = std::move(e.applied);
   state_.assign(graph.n_nodes(), 0);
-  for (std::uint32_t j = 0; j < graph.n_nodes(); ++j) {
-    const bool needed = j != 0 && j != graph.drain() && is_needed(filter, graph, j);
-    state_[j] = static_cast<std::uint8_t>((applied_[j] != 0 ? applied_bit : 0) | (needed ? needed_bit : 0));
-  }
+  for (std::uint32_t j = 0; j < graph.n_nodes(); ++j) state_[j] = applied_[j] != 0 ? applied_bit : 0;
+  test_all(filter);  // sets the needed bits; the front is already the static one
   alive_ = std::move(e.triangles);
   alive_pos_.assign(graph.mt().triangles.size(), none);
   for (std::uint32_t i = 0; i < alive_.size(); ++i) alive_pos_[alive_[i]] = i;
-  mark_.assign(graph.n_nodes(), 0);
   queue_.assign((graph.n_nodes() + 63) / 64, 0);
   queue_first_ = queue_.size();
 }
@@ -109,40 +107,57 @@ std::vector<std::uint32_t> DynamicExtractor::sorted_triangles() const {
 void DynamicExtractor::push(std::uint32_t node) {
   const std::size_t word = node >> 6;
   queue_[word] |= std::uint64_t{1} << (node & 63);
+  graph_->prefetch_record(node);
   queue_first_ = std::min(queue_first_, word);
   queue_last_ = std::max(queue_last_, word);
 }
 
-// Evaluates the needed state of every node that may change under `next` and queues those
-// that changed.
-void DynamicExtractor::test_candidates(const ExtractionFilter& next) {
-  const auto test = [&](std::uint32_t j) {
-    const bool now = is_needed(next, *graph_, j);
-    if (now == ((state_[j] & needed_bit) != 0)) return;
-    state_[j] ^= needed_bit;
-    push(j);
-  };
-  // Only the lens changed: a node's needed state can change only where it is in focus
-  // before or after, i.e. where its disk meets the old or the new region.
-  last_.full_scan = !(next.uniform_radius == filter_.uniform_radius &&
-                      next.sample_radius == filter_.sample_radius && next.view == filter_.view);
+// Evaluates the needed state of every node under `next` and queues those that changed (none
+// in the constructor: the queue does not exist yet).
+void DynamicExtractor::test_all(const ExtractionFilter& next) {
+  ExtractionFilter outside = next;
+  outside.lens.reset();
+  for (std::uint32_t j = 1; j < graph_->drain(); ++j) {
+    std::uint8_t& s = state_[j];
+    const bool needed_outside = is_needed(outside, *graph_, j);
+    const bool needed =
+        needed_outside || (next.lens && lens_needs(*next.lens, graph_->position(j), graph_->radius(j)));
+    s = static_cast<std::uint8_t>((s & ~needed_outside_lens_bit) | (needed_outside ? needed_outside_lens_bit : 0));
+    if (needed == ((s & needed_bit) != 0)) continue;
+    s ^= needed_bit;
+    if (!queue_.empty()) push(j);
+  }
+  last_.nodes_tested = graph_->drain() - 1;
+}
+
+// Only the lens changed: a node's needed state can change only where it is in focus before
+// or after, i.e. where its disk meets the old or the new region, and only when the rest of
+// the filter does not need it anyway.
+void DynamicExtractor::test_near_lenses(const ExtractionFilter& next) {
+  std::optional<MtGraph::ReachBox> boxes[2];
+  const std::optional<Lens>* lenses[2] = {&filter_.lens, &next.lens};
+  for (int i = 0; i < 2; ++i) {
+    if (const std::optional<Lens>& l = *lenses[i]; l && (i == 0 || l != filter_.lens)) {
+      boxes[i] = MtGraph::ReachBox{
+          .lo = l->bounds_min(), .hi = l->bounds_max(), .min_radius = l->radius * (1.0 - radius_tolerance)};
+    }
+  }
   last_.nodes_tested = 0;
-  if (last_.full_scan) {
-    for (std::uint32_t j = 1; j < graph_->drain(); ++j) test(j);
-    last_.nodes_tested = graph_->drain() - 1;
-    return;
-  }
-  candidates_.clear();
-  if (filter_.lens) graph_->nodes_reaching_box(filter_.lens->bounds_min(), filter_.lens->bounds_max(), candidates_);
-  if (next.lens && next.lens != filter_.lens)
-    graph_->nodes_reaching_box(next.lens->bounds_min(), next.lens->bounds_max(), candidates_);
-  ++epoch_;
-  for (std::uint32_t j : candidates_) {
-    if (mark_[j] == epoch_) continue;  // two lens boxes can list a node twice
-    mark_[j] = epoch_;
-    ++last_.nodes_tested;
-    test(j);
-  }
+  if (!boxes[0] && !boxes[1]) return;
+  const MtGraph::ReachBox& first = boxes[0] ? *boxes[0] : *boxes[1];
+  const MtGraph::ReachBox* second = boxes[0] && boxes[1] ? &*boxes[1] : nullptr;
+  std::uint8_t* state = state_.data();
+  std::size_t tested = 0;
+  graph_->visit_nodes_near(first, second, [&](std::uint32_t j, const Vec3& p, double r) {
+    ++tested;
+    const std::uint8_t s = state[j];
+    if ((s & needed_outside_lens_bit) != 0) return;
+    const bool needed = next.lens && lens_needs(*next.lens, p, r);
+    if (needed == ((s & needed_bit) != 0)) return;
+    state[j] = s ^ needed_bit;
+    push(j);
+  });
+  last_.nodes_tested = tested;
 }
 
 const DynamicExtractor::Update& DynamicExtractor::update(const ExtractionFilter& filter) {
@@ -150,7 +165,13 @@ const DynamicExtractor::Update& DynamicExtractor::update(const ExtractionFilter&
   last_.added.clear();
   last_.removed.clear();
   last_.nodes_applied = last_.nodes_unapplied = 0;
-  test_candidates(filter);
+  last_.full_scan = !(filter.uniform_radius == filter_.uniform_radius &&
+                      filter.sample_radius == filter_.sample_radius && filter.view == filter_.view);
+  if (last_.full_scan) {
+    test_all(filter);
+  } else {
+    test_near_lenses(filter);
+  }
   filter_ = filter;
   flipped_.clear();
   propagate();
@@ -169,10 +190,32 @@ const DynamicExtractor::Update& DynamicExtractor::update(const ExtractionFilter&
 void DynamicExtractor::propagate() {
   const std::uint32_t drain = graph_->drain();
   std::uint8_t* state = state_.data();
+  // The walk is bound by cache misses on the nodes' blocks: `ahead` runs a few queued nodes
+  // in front of the one evaluated and prefetches their blocks.
+  constexpr int lookahead = 4;
+  std::size_t ahead = queue_first_ * 64;
+  const auto advance = [&] {
+    const std::size_t q = ahead + 1;
+    std::size_t w = q >> 6;
+    if (w > queue_last_) return;
+    std::uint64_t bits = queue_[w] & (~std::uint64_t{0} << (q & 63));
+    while (bits == 0) {
+      if (++w > queue_last_) return;
+      bits = queue_[w];
+    }
+    ahead = w * 64 + static_cast<std::size_t>(std::countr_zero(bits));
+    graph_->prefetch_links(static_cast<std::uint32_t>(ahead));
+  };
+  if (queue_first_ < queue_.size()) {
+    graph_->prefetch_links(static_cast<std::uint32_t>(ahead));
+    for (int i = 0; i < lookahead; ++i) advance();
+  }
   for (std::size_t w = queue_first_; w <= queue_last_ && w < queue_.size(); ++w) {
     while (queue_[w] != 0) {
       const auto j = static_cast<std::uint32_t>(w * 64 + static_cast<std::size_t>(std::countr_zero(queue_[w])));
       queue_[w] &= queue_[w] - 1;
+      ahead = std::max<std::size_t>(ahead, j);
+      advance();
       bool now = (state[j] & needed_bit) == 0;
       if (now) {
         for (std::uint32_t p : graph_->predecessors(j)) {
@@ -220,7 +263,18 @@ void DynamicExtractor::update_triangles() {
       last_.removed.push_back(t);
     }
   };
-  for (std::uint32_t j : flipped_) {
+  // Bound by cache misses: the blocks of the nodes a few places ahead are prefetched, and
+  // the states of the nodes at the other ends of their triangles closer ahead.
+  constexpr std::size_t block_ahead = 8, state_ahead = 4;
+  const auto prefetch_states = [&](std::uint32_t j) {
+    for (std::uint32_t d : graph_->created_destroyers(j)) __builtin_prefetch(state + d);
+    for (std::uint32_t c : graph_->floor_creators(j)) __builtin_prefetch(state + c);
+  };
+  for (std::size_t f = 0; f < std::min(state_ahead, flipped_.size()); ++f) prefetch_states(flipped_[f]);
+  for (std::size_t f = 0; f < flipped_.size(); ++f) {
+    if (f + block_ahead < flipped_.size()) graph_->prefetch_links(flipped_[f + block_ahead]);
+    if (f + state_ahead < flipped_.size()) prefetch_states(flipped_[f + state_ahead]);
+    const std::uint32_t j = flipped_[f];
     const bool now_j = (state[j] & applied_bit) != 0;
     const std::span<const std::uint32_t> created = graph_->created(j), destroyers = graph_->created_destroyers(j);
     for (std::size_t i = 0; i < created.size(); ++i) {

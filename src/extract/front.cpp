@@ -163,36 +163,26 @@ MtGraph::MtGraph(const MultiTriangulation& mt) : mt_(&mt) {
   pairs.clear();
   for (std::uint32_t j = 1; j + 1 < n; ++j) pairs.emplace_back(cell_of(bands_[band_of[j]], node_position_[j]), j);
   build_csr(cells, pairs, cell_first_, cell_nodes_);
+  cell_points_.resize(cell_nodes_.size());
+  for (std::size_t i = 0; i < cell_nodes_.size(); ++i)
+    cell_points_[i] = {node_position_[cell_nodes_[i]], node_radius_[cell_nodes_[i]]};
 }
 
-void MtGraph::nodes_near_box(const Vec3& lo, const Vec3& hi, bool grow_by_radius,
-                             std::vector<std::uint32_t>& out) const {
-  for (const GridBand& band : bands_) {
-    if (band.nodes == 0) continue;
-    const double grow = grow_by_radius ? band.reach : 0.0;
-    std::array<std::uint32_t, 3> c0{}, c1{};
-    bool outside = false;
-    for (int a = 0; a < 3; ++a) {
-      const double l = lo[a] - grow, h = hi[a] + grow;
-      // Every node of the band lies in [band.lo, band.hi]; the last cell also holds any node
-      // beyond the capped grid, so only a box entirely outside that range can be skipped.
-      if (h < band.lo[a] || l > band.hi[a]) {
-        outside = true;
-        break;
-      }
-      const double max_cell = static_cast<double>(band.dims[a] - 1);
-      c0[a] = static_cast<std::uint32_t>(std::clamp(std::floor((l - band.lo[a]) / band.cell), 0.0, max_cell));
-      c1[a] = static_cast<std::uint32_t>(std::clamp(std::floor((h - band.lo[a]) / band.cell), 0.0, max_cell));
-    }
-    if (outside) continue;
-    for (std::uint32_t z = c0[2]; z <= c1[2]; ++z) {
-      for (std::uint32_t y = c0[1]; y <= c1[1]; ++y) {
-        const std::uint32_t row = band.first_cell + (z * band.dims[1] + y) * band.dims[0];
-        out.insert(out.end(), cell_nodes_.begin() + cell_first_[row + c0[0]],
-                   cell_nodes_.begin() + cell_first_[row + c1[0] + 1]);
-      }
-    }
+MtGraph::CellRange MtGraph::cell_range(const GridBand& band, const ReachBox* box) {
+  CellRange r;
+  if (box == nullptr || band.nodes == 0 || (box->grow && band.reach < box->min_radius)) return r;
+  const double grow = box->grow ? band.reach : 0.0;
+  for (int a = 0; a < 3; ++a) {
+    const double l = box->lo[a] - grow, h = box->hi[a] + grow;
+    // Every node of the band lies in [band.lo, band.hi]; the last cell also holds any node
+    // beyond the capped grid, so only a box entirely outside that range can be skipped.
+    if (h < band.lo[a] || l > band.hi[a]) return r;
+    const double max_cell = static_cast<double>(band.dims[a] - 1);
+    r.lo[a] = static_cast<std::uint32_t>(std::clamp(std::floor((l - band.lo[a]) / band.cell), 0.0, max_cell));
+    r.hi[a] = static_cast<std::uint32_t>(std::clamp(std::floor((h - band.lo[a]) / band.cell), 0.0, max_cell));
   }
+  r.empty = false;
+  return r;
 }
 
 std::string check_front(const MtGraph& graph, std::span<const std::uint8_t> applied) {

@@ -71,7 +71,8 @@ class DynamicExtractor {
   [[nodiscard]] std::vector<std::uint32_t> sorted_triangles() const;
 
  private:
-  void test_candidates(const ExtractionFilter& next);
+  void test_all(const ExtractionFilter& next);
+  void test_near_lenses(const ExtractionFilter& next);
   void push(std::uint32_t node);
   void propagate();
   void update_triangles();
@@ -79,19 +80,18 @@ class DynamicExtractor {
   const MtGraph* graph_;
   ExtractionFilter filter_;
   std::vector<std::uint8_t> applied_;  // per node: 1 when applied (what applied() shows)
-  // Per node, what the walk reads, in one byte: applied, needed, and flipped by this update.
-  static constexpr std::uint8_t applied_bit = 1, needed_bit = 2, flipped_bit = 4;
+  // Per node, what the walk reads, in one byte: applied, needed, flipped by this update, and
+  // needed by the filter without its lens (then a lens move cannot change it).
+  static constexpr std::uint8_t applied_bit = 1, needed_bit = 2, flipped_bit = 4, needed_outside_lens_bit = 8;
   std::vector<std::uint8_t> state_;
   std::vector<std::uint32_t> alive_;        // triangles of the front
   std::vector<std::uint32_t> alive_pos_;    // per triangle: index into alive_, or invalid
-  std::vector<std::uint32_t> mark_;         // per node: epoch of the last test
-  std::uint32_t epoch_ = 0;
   // Nodes to (re)evaluate, one bit per node: the walk only ever adds nodes above the one it
   // takes, so taking the lowest set bit is a monotone priority queue without a heap.
   std::vector<std::uint64_t> queue_;
   std::size_t queue_first_ = 0, queue_last_ = 0;  // words that may hold a bit: [first, last]
   // Scratch reused between updates.
-  std::vector<std::uint32_t> candidates_, flipped_;
+  std::vector<std::uint32_t> flipped_;
   Update last_;
 };
 

@@ -77,6 +77,13 @@ inline constexpr double radius_tolerance = 1e-9;
   return graph.radius(node) >= demanded_radius(filter, graph, node) * (1.0 - radius_tolerance);
 }
 
+/// The lens's part of is_needed: node j of radius r at p is needed by the lens alone when it
+/// is in focus and r reaches the lens resolution. Since the demands combine by the minimum,
+/// is_needed(filter) is exactly this or is_needed of the filter without its lens.
+[[nodiscard]] inline bool lens_needs(const Lens& lens, const Vec3& p, double r) {
+  return r >= lens.radius * (1.0 - radius_tolerance) && lens.distance(p) <= r;
+}
+
 /// Throws InvalidArgument naming the problem: a radius that is NaN or not positive, an empty
 /// or inverted box, a non-finite point, a per-sample radius vector of the wrong size.
 void validate_filter(const ExtractionFilter& filter, const MultiTriangulation& mt);

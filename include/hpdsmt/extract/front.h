@@ -9,6 +9,7 @@
 // applying a node coarsens and un-applying it refines.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -66,6 +67,17 @@ class MtGraph {
             l.floor};
   }
 
+  /// Cache hints for walks that know which nodes come next (no effect on results): the
+  /// node's record, and (reading the record) its whole block of lists.
+  void prefetch_record(std::uint32_t node) const { __builtin_prefetch(&links_[node]); }
+  void prefetch_links(std::uint32_t node) const {
+    const NodeLinks& l = links_[node];
+    const std::uint32_t* first = links_data_.data() + l.first;
+    const std::size_t size = l.predecessors + l.successors + 2 * (std::size_t{l.created} + l.floor);
+    constexpr std::size_t per_line = 64 / sizeof(std::uint32_t), max_lines = 4;
+    for (std::size_t i = 0; i < std::min(size, max_lines * per_line); i += per_line) __builtin_prefetch(first + i);
+  }
+
   /// Position and radius of the sample a node removes (root and drain: origin, 0).
   [[nodiscard]] const Vec3& position(std::uint32_t node) const { return node_position_[node]; }
   [[nodiscard]] double radius(std::uint32_t node) const { return node_radius_[node]; }
@@ -81,17 +93,38 @@ class MtGraph {
   /// Appends the non-root, non-drain nodes whose sample lies in the box [lo, hi] (a superset:
   /// every node of the grid cells the box meets), each once.
   void nodes_near_box(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const {
-    nodes_near_box(lo, hi, false, out);
+    visit_nodes_near(ReachBox{.lo = lo, .hi = hi, .grow = false}, nullptr,
+                     [&](std::uint32_t j, const Vec3&, double) { out.push_back(j); });
   }
   /// Appends the non-root, non-drain nodes whose disk can meet the box [lo, hi]: a superset,
   /// each once, of the nodes j with distance(position(j), box) <= radius(j), i.e. of the nodes
   /// a focus region inside the box puts in focus.
   void nodes_reaching_box(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const {
-    nodes_near_box(lo, hi, true, out);
+    visit_nodes_near(ReachBox{.lo = lo, .hi = hi}, nullptr,
+                     [&](std::uint32_t j, const Vec3&, double) { out.push_back(j); });
   }
 
+  /// A box for visit_nodes_near: with `grow`, the nodes whose disk can meet it, else the
+  /// nodes whose sample lies in it; nodes of radius below min_radius may be left out.
+  struct ReachBox {
+    Vec3 lo{}, hi{};
+    double min_radius = 0.0;
+    bool grow = true;
+  };
+  /// Calls visit(node, position, radius) once for every non-root, non-drain node near box `a`
+  /// or box `b` (null: none) in the sense of ReachBox: a superset, every node of the grid
+  /// cells the boxes meet (grown by the largest radius of each band), in grid order. The
+  /// positions and radii are read from the grid's own copy, in memory order.
+  template <class Visit>
+  void visit_nodes_near(const ReachBox& a, const ReachBox* b, Visit&& visit) const;
+
  private:
-  void nodes_near_box(const Vec3& lo, const Vec3& hi, bool grow_by_radius, std::vector<std::uint32_t>& out) const;
+  struct GridBand;
+  struct CellRange {
+    std::array<std::uint32_t, 3> lo{}, hi{};  // inclusive
+    bool empty = true;
+  };
+  [[nodiscard]] static CellRange cell_range(const GridBand& band, const ReachBox* box);
 
   const MultiTriangulation* mt_;
   // Node j's block in links_data_ from links_[j].first: its predecessors, successors, created
@@ -119,7 +152,43 @@ class MtGraph {
   };
   std::vector<GridBand> bands_;
   std::vector<std::uint32_t> cell_first_, cell_nodes_;
+  struct GridPoint {
+    Vec3 position;
+    double radius;
+  };
+  std::vector<GridPoint> cell_points_;  // parallel to cell_nodes_
 };
+
+template <class Visit>
+void MtGraph::visit_nodes_near(const ReachBox& a, const ReachBox* b, Visit&& visit) const {
+  for (const GridBand& band : bands_) {
+    const CellRange ra = cell_range(band, &a), rb = cell_range(band, b);
+    if (ra.empty && rb.empty) continue;
+    const auto inside = [](const CellRange& r, int axis, std::uint32_t c) {
+      return !r.empty && c >= r.lo[axis] && c <= r.hi[axis];
+    };
+    // The union of the two ranges, each cell once: rows of either, and per row the x span of
+    // each range that holds the row, merged when they overlap.
+    const auto lo = [&](int axis) { return std::min(ra.empty ? ~0U : ra.lo[axis], rb.empty ? ~0U : rb.lo[axis]); };
+    const auto hi = [&](int axis) { return std::max(ra.empty ? 0U : ra.hi[axis], rb.empty ? 0U : rb.hi[axis]); };
+    const auto span_of = [&](std::uint32_t row, std::uint32_t x0, std::uint32_t x1) {
+      for (std::uint32_t i = cell_first_[row + x0]; i < cell_first_[row + x1 + 1]; ++i)
+        visit(cell_nodes_[i], cell_points_[i].position, cell_points_[i].radius);
+    };
+    for (std::uint32_t z = lo(2); z <= hi(2); ++z) {
+      for (std::uint32_t y = lo(1); y <= hi(1); ++y) {
+        const bool in_a = inside(ra, 2, z) && inside(ra, 1, y), in_b = inside(rb, 2, z) && inside(rb, 1, y);
+        const std::uint32_t row = band.first_cell + (z * band.dims[1] + y) * band.dims[0];
+        if (in_a && in_b && ra.lo[0] <= rb.hi[0] + 1 && rb.lo[0] <= ra.hi[0] + 1) {
+          span_of(row, std::min(ra.lo[0], rb.lo[0]), std::max(ra.hi[0], rb.hi[0]));
+        } else {
+          if (in_a) span_of(row, ra.lo[0], ra.hi[0]);
+          if (in_b) span_of(row, rb.lo[0], rb.hi[0]);
+        }
+      }
+    }
+  }
+}
 
 /// Empty when `applied` (one flag per node) is a valid front: the root applied, the drain
 /// not, every applied node's predecessors applied; else the first violation.
