@@ -218,7 +218,7 @@ void DynamicExtractor::propagate() {
       advance();
       bool now = (state[j] & needed_bit) == 0;
       if (now) {
-        for (std::uint32_t p : graph_->predecessors(j)) {
+        for (std::uint32_t p : graph_->block_predecessors(j)) {
           if ((state[p] & applied_bit) == 0) {
             now = false;
             break;

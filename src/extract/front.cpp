@@ -38,10 +38,10 @@ MtGraph::MtGraph(const MultiTriangulation& mt) : mt_(&mt) {
       throw InvalidArgument("MtGraph: an arc is out of range or backwards");
     pairs.emplace_back(a.from, a.to);
   }
-  std::vector<std::uint32_t> succ_first, succ, pred_first, pred, created_first, created, floor_first, floor;
+  std::vector<std::uint32_t> succ_first, succ, created_first, created, floor_first, floor;
   build_csr(n, pairs, succ_first, succ);
   for (auto& p : pairs) std::swap(p.first, p.second);
-  build_csr(n, pairs, pred_first, pred);
+  build_csr(n, pairs, pred_first_, pred_);
 
   pairs.clear();
   pairs.reserve(mt.triangles.size());
@@ -62,7 +62,7 @@ MtGraph::MtGraph(const MultiTriangulation& mt) : mt_(&mt) {
   pairs = {};
 
   links_.resize(n);
-  links_data_.reserve(pred.size() + succ.size() + 2 * created.size() + 2 * floor.size());
+  links_data_.reserve(pred_.size() + succ.size() + 2 * created.size() + 2 * floor.size());
   const auto append = [&](const std::vector<std::uint32_t>& first, const std::vector<std::uint32_t>& data,
                           std::uint32_t j) {
     links_data_.insert(links_data_.end(), data.begin() + first[j], data.begin() + first[j + 1]);
@@ -71,7 +71,7 @@ MtGraph::MtGraph(const MultiTriangulation& mt) : mt_(&mt) {
   for (std::uint32_t j = 0; j < n; ++j) {
     NodeLinks& l = links_[j];
     l.first = links_data_.size();
-    l.predecessors = append(pred_first, pred, j);
+    l.predecessors = append(pred_first_, pred_, j);
     l.successors = append(succ_first, succ, j);
     l.created = append(created_first, created, j);
     for (std::uint32_t i = created_first[j]; i < created_first[j + 1]; ++i)

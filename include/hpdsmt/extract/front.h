@@ -36,8 +36,13 @@ class MtGraph {
   [[nodiscard]] std::uint32_t n_nodes() const { return static_cast<std::uint32_t>(node_radius_.size()); }
   [[nodiscard]] std::uint32_t drain() const { return n_nodes() - 1; }
 
-  /// Nodes that create a triangle of this node's floor (arcs into it), ascending.
+  /// Nodes that create a triangle of this node's floor (arcs into it), ascending. (Also in
+  /// the node's block; this compact copy is what the static walk streams through.)
   [[nodiscard]] std::span<const std::uint32_t> predecessors(std::uint32_t node) const {
+    return {pred_.data() + pred_first_[node], pred_first_[node + 1] - pred_first_[node]};
+  }
+  /// The predecessors from the node's block, next to its other lists (same content).
+  [[nodiscard]] std::span<const std::uint32_t> block_predecessors(std::uint32_t node) const {
     const NodeLinks& l = links_[node];
     return {links_data_.data() + l.first, l.predecessors};
   }
@@ -135,6 +140,7 @@ class MtGraph {
   };
   std::vector<NodeLinks> links_;
   std::vector<std::uint32_t> links_data_;
+  std::vector<std::uint32_t> pred_first_, pred_;
   std::vector<Vec3> node_position_;
   std::vector<double> node_radius_;
   double max_node_radius_ = 0.0;
