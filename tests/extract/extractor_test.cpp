@@ -447,3 +447,37 @@ TEST(Extract, GridQueryListsEveryNodeInTheBox) {
     }
   }
 }
+
+TEST(Extract, GridVisitListsEveryNodeReachingEitherBoxOnce) {
+  for (const MtFixture* f : fixtures()) {
+    const MtGraph& g = *f->graph;
+    Random rng(5);
+    const auto box_distance = [](const Vec3& p, const Vec3& lo, const Vec3& hi) {
+      return distance(p, component_max(lo, component_min(p, hi)));
+    };
+    for (int i = 0; i < 100; ++i) {
+      MtGraph::ReachBox a, b;
+      a.lo = Vec3{rng.uniform() * 6 - 3, rng.uniform() * 6 - 3, rng.uniform() * 2 - 1};
+      a.hi = a.lo + Vec3{rng.uniform(), rng.uniform(), rng.uniform()};
+      // Overlapping, disjoint or far apart from the first.
+      b.lo = a.lo + Vec3{rng.uniform() * 2 - 1, rng.uniform() * 2 - 1, rng.uniform() - 0.5} * (1.0 + i % 3);
+      b.hi = b.lo + Vec3{rng.uniform(), rng.uniform(), rng.uniform()};
+      const bool two = i % 4 != 0;
+      std::vector<std::uint32_t> listed;
+      g.visit_nodes_near(a, two ? &b : nullptr, [&](std::uint32_t j, const Vec3& p, double r) {
+        EXPECT_EQ(p, g.position(j));
+        EXPECT_EQ(r, g.radius(j));
+        listed.push_back(j);
+      });
+      const std::set<std::uint32_t> got(listed.begin(), listed.end());
+      EXPECT_EQ(got.size(), listed.size()) << f->name << ": a node listed twice in query " << i;
+      for (std::uint32_t j = 1; j < g.drain(); ++j) {
+        const bool reaches = box_distance(g.position(j), a.lo, a.hi) <= g.radius(j) ||
+                             (two && box_distance(g.position(j), b.lo, b.hi) <= g.radius(j));
+        if (reaches) {
+          ASSERT_TRUE(got.count(j)) << f->name << ": node " << j << " missing from query " << i;
+        }
+      }
+    }
+  }
+}
