@@ -122,7 +122,8 @@ void DynamicExtractor::test_all(const ExtractionFilter& next) {
     const bool needed_outside = is_needed(outside, *graph_, j);
     const bool needed =
         needed_outside || (next.lens && lens_needs(*next.lens, graph_->position(j), graph_->radius(j)));
-    s = static_cast<std::uint8_t>((s & ~needed_outside_lens_bit) | (needed_outside ? needed_outside_lens_bit : 0));
+    s = static_cast<std::uint8_t>((s & ~needed_outside_lens_bit) |
+                                  (needed_outside ? needed_outside_lens_bit : 0));
     if (needed == ((s & needed_bit) != 0)) continue;
     s ^= needed_bit;
     if (!queue_.empty()) push(j);
@@ -212,7 +213,8 @@ void DynamicExtractor::propagate() {
   }
   for (std::size_t w = queue_first_; w <= queue_last_ && w < queue_.size(); ++w) {
     while (queue_[w] != 0) {
-      const auto j = static_cast<std::uint32_t>(w * 64 + static_cast<std::size_t>(std::countr_zero(queue_[w])));
+      const auto j =
+          static_cast<std::uint32_t>(w * 64 + static_cast<std::size_t>(std::countr_zero(queue_[w])));
       queue_[w] &= queue_[w] - 1;
       ahead = std::max<std::size_t>(ahead, j);
       advance();
@@ -276,7 +278,8 @@ void DynamicExtractor::update_triangles() {
     if (f + state_ahead < flipped_.size()) prefetch_states(flipped_[f + state_ahead]);
     const std::uint32_t j = flipped_[f];
     const bool now_j = (state[j] & applied_bit) != 0;
-    const std::span<const std::uint32_t> created = graph_->created(j), destroyers = graph_->created_destroyers(j);
+    const std::span<const std::uint32_t> created = graph_->created(j),
+                                         destroyers = graph_->created_destroyers(j);
     for (std::size_t i = 0; i < created.size(); ++i) {
       const std::uint8_t d = state[destroyers[i]];
       const bool now_d = (d & applied_bit) != 0, old_d = now_d != ((d & flipped_bit) != 0);

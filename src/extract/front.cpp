@@ -161,7 +161,8 @@ MtGraph::MtGraph(const MultiTriangulation& mt) : mt_(&mt) {
     return band.first_cell + (c[2] * band.dims[1] + c[1]) * band.dims[0] + c[0];
   };
   pairs.clear();
-  for (std::uint32_t j = 1; j + 1 < n; ++j) pairs.emplace_back(cell_of(bands_[band_of[j]], node_position_[j]), j);
+  for (std::uint32_t j = 1; j + 1 < n; ++j)
+    pairs.emplace_back(cell_of(bands_[band_of[j]], node_position_[j]), j);
   build_csr(cells, pairs, cell_first_, cell_nodes_);
   cell_points_.resize(cell_nodes_.size());
   for (std::size_t i = 0; i < cell_nodes_.size(); ++i)

@@ -36,9 +36,9 @@ const hpdsmt::test::MtFixture& kitten_mt(const std::filesystem::path& path) {
 
 // After an update: the front is extract_static's for the filter (flags and triangles), and
 // old - removed + added = new, with removed in the old mesh and added not.
-void expect_update_matches_static(const MtGraph& g, const DynamicExtractor& dyn, const ExtractionFilter& filter,
-                                  const std::vector<std::uint32_t>& before, const DynamicExtractor::Update& u,
-                                  const std::string& what) {
+void expect_update_matches_static(const MtGraph& g, const DynamicExtractor& dyn,
+                                  const ExtractionFilter& filter, const std::vector<std::uint32_t>& before,
+                                  const DynamicExtractor::Update& u, const std::string& what) {
   ASSERT_EQ(check_front(g, dyn.applied()), "") << what;
   const Extraction s = extract_static(g, filter);
   ASSERT_EQ(std::vector<std::uint8_t>(dyn.applied().begin(), dyn.applied().end()), s.applied) << what;
@@ -135,10 +135,14 @@ TEST(ExtractKitten, ManySmallRandomLensMovesMatchStaticExtraction) {
   const auto make_filter = [&] {
     ExtractionFilter filter{.uniform_radius = levels[levels.size() / 3].radius};
     if (sphere) {
-      filter.lens = Lens{.shape = Lens::Shape::sphere, .center = centre, .sphere_radius = size, .radius = lens_radius};
+      filter.lens =
+          Lens{.shape = Lens::Shape::sphere, .center = centre, .sphere_radius = size, .radius = lens_radius};
     } else {
       const Vec3 half{size, size, size};
-      filter.lens = Lens{.shape = Lens::Shape::box, .box_min = centre - half, .box_max = centre + half, .radius = lens_radius};
+      filter.lens = Lens{.shape = Lens::Shape::box,
+                         .box_min = centre - half,
+                         .box_max = centre + half,
+                         .radius = lens_radius};
     }
     return filter;
   };
@@ -184,8 +188,12 @@ TEST(ExtractKitten, MovingCameraMatchesStaticExtraction) {
                              .radius_per_distance = 0.02,
                              .min_radius = levels.back().radius};
     if (step >= 20) {  // then a lens rides along, half way to the camera
-      const Vec3 c = (centre + filter.view->camera) / 2.0, half{0.1 * diagonal, 0.1 * diagonal, 0.1 * diagonal};
-      filter.lens = Lens{.shape = Lens::Shape::box, .box_min = c - half, .box_max = c + half, .radius = levels.back().radius};
+      const Vec3 c = (centre + filter.view->camera) / 2.0,
+                 half{0.1 * diagonal, 0.1 * diagonal, 0.1 * diagonal};
+      filter.lens = Lens{.shape = Lens::Shape::box,
+                         .box_min = c - half,
+                         .box_max = c + half,
+                         .radius = levels.back().radius};
     }
     return filter;
   };

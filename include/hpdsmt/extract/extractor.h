@@ -84,8 +84,8 @@ class DynamicExtractor {
   // needed by the filter without its lens (then a lens move cannot change it).
   static constexpr std::uint8_t applied_bit = 1, needed_bit = 2, flipped_bit = 4, needed_outside_lens_bit = 8;
   std::vector<std::uint8_t> state_;
-  std::vector<std::uint32_t> alive_;        // triangles of the front
-  std::vector<std::uint32_t> alive_pos_;    // per triangle: index into alive_, or invalid
+  std::vector<std::uint32_t> alive_;      // triangles of the front
+  std::vector<std::uint32_t> alive_pos_;  // per triangle: index into alive_, or invalid
   // Nodes to (re)evaluate, one bit per node: the walk only ever adds nodes above the one it
   // takes, so taking the lowest set bit is a monotone priority queue without a heap.
   std::vector<std::uint64_t> queue_;

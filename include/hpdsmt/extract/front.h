@@ -25,8 +25,9 @@ namespace hpdsmt {
 
 /// The DAG of an MT indexed for walking fronts: predecessors, successors, the triangles each
 /// node creates and destroys with the node at each triangle's other end (one flat array, each
-/// node's lists side by side so that a walk reads one block per node), per-node sample data, the radius of every level and uniform grids over the node
-/// samples for focus queries. Keeps a reference to the MT, which must outlive it and not change.
+/// node's lists side by side so that a walk reads one block per node), per-node sample data,
+/// the radius of every level and uniform grids over the node samples for focus queries. Keeps
+/// a reference to the MT, which must outlive it and not change.
 class MtGraph {
  public:
   /// Throws InvalidArgument when the MT has fewer than two nodes or an index out of range.
@@ -58,7 +59,8 @@ class MtGraph {
   }
   [[nodiscard]] std::span<const std::uint32_t> floor(std::uint32_t node) const {
     const NodeLinks& l = links_[node];
-    return {links_data_.data() + l.first + l.predecessors + l.successors + 2 * std::size_t{l.created}, l.floor};
+    return {links_data_.data() + l.first + l.predecessors + l.successors + 2 * std::size_t{l.created},
+            l.floor};
   }
   /// Parallel to created() / floor(): the destroyer of each created triangle and the creator
   /// of each floor triangle (so that a walk over a node's triangles reads no MtTriangle).
@@ -68,8 +70,9 @@ class MtGraph {
   }
   [[nodiscard]] std::span<const std::uint32_t> floor_creators(std::uint32_t node) const {
     const NodeLinks& l = links_[node];
-    return {links_data_.data() + l.first + l.predecessors + l.successors + 2 * std::size_t{l.created} + l.floor,
-            l.floor};
+    return {
+        links_data_.data() + l.first + l.predecessors + l.successors + 2 * std::size_t{l.created} + l.floor,
+        l.floor};
   }
 
   /// Cache hints for walks that know which nodes come next (no effect on results): the
@@ -80,7 +83,8 @@ class MtGraph {
     const std::uint32_t* first = links_data_.data() + l.first;
     const std::size_t size = l.predecessors + l.successors + 2 * (std::size_t{l.created} + l.floor);
     constexpr std::size_t per_line = 64 / sizeof(std::uint32_t), max_lines = 4;
-    for (std::size_t i = 0; i < std::min(size, max_lines * per_line); i += per_line) __builtin_prefetch(first + i);
+    for (std::size_t i = 0; i < std::min(size, max_lines * per_line); i += per_line)
+      __builtin_prefetch(first + i);
   }
 
   /// Position and radius of the sample a node removes (root and drain: origin, 0).
@@ -175,8 +179,12 @@ void MtGraph::visit_nodes_near(const ReachBox& a, const ReachBox* b, Visit&& vis
     };
     // The union of the two ranges, each cell once: rows of either, and per row the x span of
     // each range that holds the row, merged when they overlap.
-    const auto lo = [&](int axis) { return std::min(ra.empty ? ~0U : ra.lo[axis], rb.empty ? ~0U : rb.lo[axis]); };
-    const auto hi = [&](int axis) { return std::max(ra.empty ? 0U : ra.hi[axis], rb.empty ? 0U : rb.hi[axis]); };
+    const auto lo = [&](int axis) {
+      return std::min(ra.empty ? ~0U : ra.lo[axis], rb.empty ? ~0U : rb.lo[axis]);
+    };
+    const auto hi = [&](int axis) {
+      return std::max(ra.empty ? 0U : ra.hi[axis], rb.empty ? 0U : rb.hi[axis]);
+    };
     const auto span_of = [&](std::uint32_t row, std::uint32_t x0, std::uint32_t x1) {
       for (std::uint32_t i = cell_first_[row + x0]; i < cell_first_[row + x1 + 1]; ++i)
         visit(cell_nodes_[i], cell_points_[i].position, cell_points_[i].radius);
