@@ -2,9 +2,9 @@
 #include "hpdsmt/extract/extractor.h"
 
 #include <algorithm>
+#include <bit>
 #include <functional>
 #include <optional>
-#include <queue>
 
 namespace hpdsmt {
 
@@ -88,12 +88,14 @@ DynamicExtractor::DynamicExtractor(const MtGraph& graph, const ExtractionFilter&
     : graph_(&graph), filter_(filter) {
   Extraction e = extract_static(graph, filter);
   applied_ = std::move(e.applied);
-  needed_.assign(graph.n_nodes(), 0);
-  for (std::uint32_t j = 1; j < graph.drain(); ++j) needed_[j] = is_needed(filter, graph, j) ? 1 : 0;
+  state_.assign(graph.n_nodes(), 0);
+  for (std::uint32_t j = 0; j < graph.n_nodes(); ++j) state_[j] = applied_[j] != 0 ? applied_bit : 0;
+  test_all(filter);  // sets the needed bits; the front is already the static one
   alive_ = std::move(e.triangles);
   alive_pos_.assign(graph.mt().triangles.size(), none);
   for (std::uint32_t i = 0; i < alive_.size(); ++i) alive_pos_[alive_[i]] = i;
-  mark_.assign(graph.n_nodes(), 0);
+  queue_.assign((graph.n_nodes() + 63) / 64, 0);
+  queue_first_ = queue_.size();
 }
 
 std::vector<std::uint32_t> DynamicExtractor::sorted_triangles() const {
@@ -102,22 +104,61 @@ std::vector<std::uint32_t> DynamicExtractor::sorted_triangles() const {
   return out;
 }
 
-void DynamicExtractor::collect_candidates(const ExtractionFilter& next, bool& full) {
-  candidates_.clear();
-  // Only the lens changed: a node's needed state can change only where it is in focus
-  // before or after, i.e. within max_node_radius of the old or the new region.
-  full = !(next.uniform_radius == filter_.uniform_radius && next.sample_radius == filter_.sample_radius &&
-           next.view == filter_.view);
-  if (!full) {
-    const double grow = graph_->focus_radius();
-    const Vec3 g{grow, grow, grow};
-    for (const std::optional<Lens>& lens : {std::cref(filter_.lens), std::cref(next.lens)}) {
-      if (lens) graph_->nodes_near_box(lens->bounds_min() - g, lens->bounds_max() + g, candidates_);
-    }
-    candidates_.insert(candidates_.end(), graph_->wide_nodes().begin(), graph_->wide_nodes().end());
-    return;
+void DynamicExtractor::push(std::uint32_t node) {
+  const std::size_t word = node >> 6;
+  queue_[word] |= std::uint64_t{1} << (node & 63);
+  graph_->prefetch_record(node);
+  queue_first_ = std::min(queue_first_, word);
+  queue_last_ = std::max(queue_last_, word);
+}
+
+// Evaluates the needed state of every node under `next` and queues those that changed (none
+// in the constructor: the queue does not exist yet).
+void DynamicExtractor::test_all(const ExtractionFilter& next) {
+  ExtractionFilter outside = next;
+  outside.lens.reset();
+  for (std::uint32_t j = 1; j < graph_->drain(); ++j) {
+    std::uint8_t& s = state_[j];
+    const bool needed_outside = is_needed(outside, *graph_, j);
+    const bool needed =
+        needed_outside || (next.lens && lens_needs(*next.lens, graph_->position(j), graph_->radius(j)));
+    s = static_cast<std::uint8_t>((s & ~needed_outside_lens_bit) |
+                                  (needed_outside ? needed_outside_lens_bit : 0));
+    if (needed == ((s & needed_bit) != 0)) continue;
+    s ^= needed_bit;
+    if (!queue_.empty()) push(j);
   }
-  for (std::uint32_t j = 1; j < graph_->drain(); ++j) candidates_.push_back(j);
+  last_.nodes_tested = graph_->drain() - 1;
+}
+
+// Only the lens changed: a node's needed state can change only where it is in focus before
+// or after, i.e. where its disk meets the old or the new region, and only when the rest of
+// the filter does not need it anyway.
+void DynamicExtractor::test_near_lenses(const ExtractionFilter& next) {
+  std::optional<MtGraph::ReachBox> boxes[2];
+  const std::optional<Lens>* lenses[2] = {&filter_.lens, &next.lens};
+  for (int i = 0; i < 2; ++i) {
+    if (const std::optional<Lens>& l = *lenses[i]; l && (i == 0 || l != filter_.lens)) {
+      boxes[i] = MtGraph::ReachBox{
+          .lo = l->bounds_min(), .hi = l->bounds_max(), .min_radius = l->radius * (1.0 - radius_tolerance)};
+    }
+  }
+  last_.nodes_tested = 0;
+  if (!boxes[0] && !boxes[1]) return;
+  const MtGraph::ReachBox& first = boxes[0] ? *boxes[0] : *boxes[1];
+  const MtGraph::ReachBox* second = boxes[0] && boxes[1] ? &*boxes[1] : nullptr;
+  std::uint8_t* state = state_.data();
+  std::size_t tested = 0;
+  graph_->visit_nodes_near(first, second, [&](std::uint32_t j, const Vec3& p, double r) {
+    ++tested;
+    const std::uint8_t s = state[j];
+    if ((s & needed_outside_lens_bit) != 0) return;
+    const bool needed = next.lens && lens_needs(*next.lens, p, r);
+    if (needed == ((s & needed_bit) != 0)) return;
+    state[j] = s ^ needed_bit;
+    push(j);
+  });
+  last_.nodes_tested = tested;
 }
 
 const DynamicExtractor::Update& DynamicExtractor::update(const ExtractionFilter& filter) {
@@ -125,75 +166,92 @@ const DynamicExtractor::Update& DynamicExtractor::update(const ExtractionFilter&
   last_.added.clear();
   last_.removed.clear();
   last_.nodes_applied = last_.nodes_unapplied = 0;
-  collect_candidates(filter, last_.full_scan);
-  filter_ = filter;
-
-  // Needed states that change.
-  newly_needed_.clear();
-  newly_free_.clear();
-  ++epoch_;
-  last_.nodes_tested = 0;
-  for (std::uint32_t j : candidates_) {
-    if (mark_[j] == epoch_) continue;  // two lens boxes can list a node twice
-    mark_[j] = epoch_;
-    ++last_.nodes_tested;
-    const std::uint8_t now = is_needed(filter_, *graph_, j) ? 1 : 0;
-    if (now == needed_[j]) continue;
-    needed_[j] = now;
-    (now != 0 ? newly_needed_ : newly_free_).push_back(j);
+  last_.full_scan = !(filter.uniform_radius == filter_.uniform_radius &&
+                      filter.sample_radius == filter_.sample_radius && filter.view == filter_.view);
+  if (last_.full_scan) {
+    test_all(filter);
+  } else {
+    test_near_lenses(filter);
   }
+  filter_ = filter;
   flipped_.clear();
-  unapply_closure();
-  apply_closure();
+  propagate();
   update_triangles();
+  for (std::uint32_t j : flipped_) state_[j] &= static_cast<std::uint8_t>(~flipped_bit);
   return last_;
 }
 
-// Refinement: the front held no needed node, so every node that must leave it descends from
-// (or is) a newly needed applied node.
-void DynamicExtractor::unapply_closure() {
-  ++epoch_;
-  for (std::uint32_t a : newly_needed_) {
-    last_.nodes_unapplied += unapply_descendants(*graph_, a, applied_, mark_, epoch_, stack_, flipped_);
+// The new applied set: a node is applied when it is not needed and all its predecessors are
+// applied. Only the queued nodes (needed state changed) and the successors of a node that
+// flips can change; taking the queued nodes in increasing index order settles every
+// predecessor before its successors, so each node is evaluated once, from final states. A
+// node that becomes un-applied queues its applied successors (they must follow), one that
+// becomes applied its un-applied, un-needed successors (they may follow); the others keep
+// their state.
+void DynamicExtractor::propagate() {
+  const std::uint32_t drain = graph_->drain();
+  std::uint8_t* state = state_.data();
+  // The walk is bound by cache misses on the nodes' blocks: `ahead` runs a few queued nodes
+  // in front of the one evaluated and prefetches their blocks.
+  constexpr int lookahead = 4;
+  std::size_t ahead = queue_first_ * 64;
+  const auto advance = [&] {
+    const std::size_t q = ahead + 1;
+    std::size_t w = q >> 6;
+    if (w > queue_last_) return;
+    std::uint64_t bits = queue_[w] & (~std::uint64_t{0} << (q & 63));
+    while (bits == 0) {
+      if (++w > queue_last_) return;
+      bits = queue_[w];
+    }
+    ahead = w * 64 + static_cast<std::size_t>(std::countr_zero(bits));
+    graph_->prefetch_links(static_cast<std::uint32_t>(ahead));
+  };
+  if (queue_first_ < queue_.size()) {
+    graph_->prefetch_links(static_cast<std::uint32_t>(ahead));
+    for (int i = 0; i < lookahead; ++i) advance();
   }
-}
-
-// Coarsening: a node that must join the front is newly free or has a predecessor that joins
-// it. Popping the smallest index first applies every predecessor before its successors.
-void DynamicExtractor::apply_closure() {
-  std::priority_queue<std::uint32_t, std::vector<std::uint32_t>, std::greater<>> heap(std::greater<>(),
-                                                                                      std::move(newly_free_));
-  while (!heap.empty()) {
-    const std::uint32_t j = heap.top();
-    heap.pop();
-    if (applied_[j] != 0 || needed_[j] != 0) continue;
-    bool ready = true;
-    for (std::uint32_t p : graph_->predecessors(j)) {
-      if (applied_[p] == 0) {
-        ready = false;
-        break;
+  for (std::size_t w = queue_first_; w <= queue_last_ && w < queue_.size(); ++w) {
+    while (queue_[w] != 0) {
+      const auto j =
+          static_cast<std::uint32_t>(w * 64 + static_cast<std::size_t>(std::countr_zero(queue_[w])));
+      queue_[w] &= queue_[w] - 1;
+      ahead = std::max<std::size_t>(ahead, j);
+      advance();
+      bool now = (state[j] & needed_bit) == 0;
+      if (now) {
+        for (std::uint32_t p : graph_->block_predecessors(j)) {
+          if ((state[p] & applied_bit) == 0) {
+            now = false;
+            break;
+          }
+        }
+      }
+      if (now == ((state[j] & applied_bit) != 0)) continue;
+      state[j] ^= applied_bit | flipped_bit;
+      applied_[j] = now ? 1 : 0;
+      flipped_.push_back(j);
+      ++(now ? last_.nodes_applied : last_.nodes_unapplied);
+      // Un-applied: its applied successors follow. Applied: its un-applied, un-needed
+      // successors may.
+      const std::uint8_t follow = now ? 0 : applied_bit;
+      const std::uint8_t mask = now ? applied_bit | needed_bit : applied_bit;
+      for (std::uint32_t k : graph_->successors(j)) {
+        if (k != drain && (state[k] & mask) == follow) push(k);
       }
     }
-    if (!ready) continue;
-    applied_[j] = 1;
-    flipped_.push_back(j);
-    ++last_.nodes_applied;
-    for (std::uint32_t k : graph_->successors(j)) {
-      if (k != graph_->drain() && applied_[k] == 0 && needed_[k] == 0) heap.push(k);
-    }
   }
-  newly_free_ = {};
+  queue_first_ = queue_.size();
+  queue_last_ = 0;
 }
 
-// The triangles whose state can change are those created or destroyed by a flipped node;
-// each is set from the final node states, so the lists hold net changes only.
+// Only the triangles created or destroyed by a flipped node can change. Each is handled once:
+// by its creator when that flipped, else by its destroyer; its state before and after comes
+// from the node flags (a flipped node's old state is the opposite of its new one), so the
+// lists hold net changes only and alive_pos_ is touched only for them.
 void DynamicExtractor::update_triangles() {
-  const MultiTriangulation& mt = graph_->mt();
-  const auto refresh = [&](std::uint32_t t) {
-    const MtTriangle& tri = mt.triangles[t];
-    const bool alive = applied_[tri.creator] != 0 && applied_[tri.destroyer] == 0;
-    const bool was = alive_pos_[t] != none;
-    if (alive == was) return;
+  const std::uint8_t* state = state_.data();
+  const auto set_alive = [&](std::uint32_t t, bool alive) {
     if (alive) {
       alive_pos_[t] = static_cast<std::uint32_t>(alive_.size());
       alive_.push_back(t);
@@ -207,9 +265,32 @@ void DynamicExtractor::update_triangles() {
       last_.removed.push_back(t);
     }
   };
-  for (std::uint32_t j : flipped_) {
-    for (std::uint32_t t : graph_->created(j)) refresh(t);
-    for (std::uint32_t t : graph_->floor(j)) refresh(t);
+  // Bound by cache misses: the blocks of the nodes a few places ahead are prefetched, and
+  // the states of the nodes at the other ends of their triangles closer ahead.
+  constexpr std::size_t block_ahead = 8, state_ahead = 4;
+  const auto prefetch_states = [&](std::uint32_t j) {
+    for (std::uint32_t d : graph_->created_destroyers(j)) __builtin_prefetch(state + d);
+    for (std::uint32_t c : graph_->floor_creators(j)) __builtin_prefetch(state + c);
+  };
+  for (std::size_t f = 0; f < std::min(state_ahead, flipped_.size()); ++f) prefetch_states(flipped_[f]);
+  for (std::size_t f = 0; f < flipped_.size(); ++f) {
+    if (f + block_ahead < flipped_.size()) graph_->prefetch_links(flipped_[f + block_ahead]);
+    if (f + state_ahead < flipped_.size()) prefetch_states(flipped_[f + state_ahead]);
+    const std::uint32_t j = flipped_[f];
+    const bool now_j = (state[j] & applied_bit) != 0;
+    const std::span<const std::uint32_t> created = graph_->created(j),
+                                         destroyers = graph_->created_destroyers(j);
+    for (std::size_t i = 0; i < created.size(); ++i) {
+      const std::uint8_t d = state[destroyers[i]];
+      const bool now_d = (d & applied_bit) != 0, old_d = now_d != ((d & flipped_bit) != 0);
+      const bool was = !now_j && !old_d, alive = now_j && !now_d;
+      if (was != alive) set_alive(created[i], alive);
+    }
+    const std::span<const std::uint32_t> floor = graph_->floor(j), creators = graph_->floor_creators(j);
+    for (std::size_t i = 0; i < floor.size(); ++i) {
+      // A creator that flipped too handled the triangle; one that did not keeps its state.
+      if ((state[creators[i]] & (applied_bit | flipped_bit)) == applied_bit) set_alive(floor[i], !now_j);
+    }
   }
 }
 

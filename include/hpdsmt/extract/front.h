@@ -9,6 +9,7 @@
 // applying a node coarsens and un-applying it refines.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -23,9 +24,10 @@
 namespace hpdsmt {
 
 /// The DAG of an MT indexed for walking fronts: predecessors, successors, the triangles each
-/// node creates and destroys (flat CSR arrays), per-node sample data, the radius of every
-/// level and a uniform grid over the node samples for focus queries. Keeps a reference to the
-/// MT, which must outlive it and not change.
+/// node creates and destroys with the node at each triangle's other end (one flat array, each
+/// node's lists side by side so that a walk reads one block per node), per-node sample data,
+/// the radius of every level and uniform grids over the node samples for focus queries. Keeps
+/// a reference to the MT, which must outlive it and not change.
 class MtGraph {
  public:
   /// Throws InvalidArgument when the MT has fewer than two nodes or an index out of range.
@@ -35,30 +37,60 @@ class MtGraph {
   [[nodiscard]] std::uint32_t n_nodes() const { return static_cast<std::uint32_t>(node_radius_.size()); }
   [[nodiscard]] std::uint32_t drain() const { return n_nodes() - 1; }
 
-  /// Nodes that create a triangle of this node's floor (arcs into it), ascending.
+  /// Nodes that create a triangle of this node's floor (arcs into it), ascending. (Also in
+  /// the node's block; this compact copy is what the static walk streams through.)
   [[nodiscard]] std::span<const std::uint32_t> predecessors(std::uint32_t node) const {
-    return span(pred_, pred_first_, node);
+    return {pred_.data() + pred_first_[node], pred_first_[node + 1] - pred_first_[node]};
+  }
+  /// The predecessors from the node's block, next to its other lists (same content).
+  [[nodiscard]] std::span<const std::uint32_t> block_predecessors(std::uint32_t node) const {
+    const NodeLinks& l = links_[node];
+    return {links_data_.data() + l.first, l.predecessors};
   }
   /// Nodes that destroy a triangle this node creates (arcs out of it), ascending.
   [[nodiscard]] std::span<const std::uint32_t> successors(std::uint32_t node) const {
-    return span(succ_, succ_first_, node);
+    const NodeLinks& l = links_[node];
+    return {links_data_.data() + l.first + l.predecessors, l.successors};
   }
   /// Triangles the node creates / destroys (its floor), ascending.
   [[nodiscard]] std::span<const std::uint32_t> created(std::uint32_t node) const {
-    return span(created_, created_first_, node);
+    const NodeLinks& l = links_[node];
+    return {links_data_.data() + l.first + l.predecessors + l.successors, l.created};
   }
   [[nodiscard]] std::span<const std::uint32_t> floor(std::uint32_t node) const {
-    return span(floor_, floor_first_, node);
+    const NodeLinks& l = links_[node];
+    return {links_data_.data() + l.first + l.predecessors + l.successors + 2 * std::size_t{l.created},
+            l.floor};
+  }
+  /// Parallel to created() / floor(): the destroyer of each created triangle and the creator
+  /// of each floor triangle (so that a walk over a node's triangles reads no MtTriangle).
+  [[nodiscard]] std::span<const std::uint32_t> created_destroyers(std::uint32_t node) const {
+    const NodeLinks& l = links_[node];
+    return {links_data_.data() + l.first + l.predecessors + l.successors + l.created, l.created};
+  }
+  [[nodiscard]] std::span<const std::uint32_t> floor_creators(std::uint32_t node) const {
+    const NodeLinks& l = links_[node];
+    return {
+        links_data_.data() + l.first + l.predecessors + l.successors + 2 * std::size_t{l.created} + l.floor,
+        l.floor};
+  }
+
+  /// Cache hints for walks that know which nodes come next (no effect on results): the
+  /// node's record, and (reading the record) its whole block of lists.
+  void prefetch_record(std::uint32_t node) const { __builtin_prefetch(&links_[node]); }
+  void prefetch_links(std::uint32_t node) const {
+    const NodeLinks& l = links_[node];
+    const std::uint32_t* first = links_data_.data() + l.first;
+    const std::size_t size = l.predecessors + l.successors + 2 * (std::size_t{l.created} + l.floor);
+    constexpr std::size_t per_line = 64 / sizeof(std::uint32_t), max_lines = 4;
+    for (std::size_t i = 0; i < std::min(size, max_lines * per_line); i += per_line)
+      __builtin_prefetch(first + i);
   }
 
   /// Position and radius of the sample a node removes (root and drain: origin, 0).
   [[nodiscard]] const Vec3& position(std::uint32_t node) const { return node_position_[node]; }
   [[nodiscard]] double radius(std::uint32_t node) const { return node_radius_[node]; }
   [[nodiscard]] double max_node_radius() const { return max_node_radius_; }
-  /// Focus queries: the few nodes of largest radius (at most 1/32 of them, the coarse levels)
-  /// are always tested; the others lie within focus_radius() of the region they can meet.
-  [[nodiscard]] double focus_radius() const { return focus_radius_; }
-  [[nodiscard]] const std::vector<std::uint32_t>& wide_nodes() const { return wide_nodes_; }
 
   /// Radius of each level, index = level (entry 0 unused, 0.0): the samples' radius, or for a
   /// level that added no sample the geometric progression through the other levels.
@@ -68,32 +100,109 @@ class MtGraph {
   }
 
   /// Appends the non-root, non-drain nodes whose sample lies in the box [lo, hi] (a superset:
-  /// every node of the grid cells the box meets), ascending within each cell.
-  void nodes_near_box(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const;
-
- private:
-  static std::span<const std::uint32_t> span(const std::vector<std::uint32_t>& data,
-                                             const std::vector<std::uint32_t>& first, std::uint32_t i) {
-    return {data.data() + first[i], first[i + 1] - first[i]};
+  /// every node of the grid cells the box meets), each once.
+  void nodes_near_box(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const {
+    visit_nodes_near(ReachBox{.lo = lo, .hi = hi, .grow = false}, nullptr,
+                     [&](std::uint32_t j, const Vec3&, double) { out.push_back(j); });
+  }
+  /// Appends the non-root, non-drain nodes whose disk can meet the box [lo, hi]: a superset,
+  /// each once, of the nodes j with distance(position(j), box) <= radius(j), i.e. of the nodes
+  /// a focus region inside the box puts in focus.
+  void nodes_reaching_box(const Vec3& lo, const Vec3& hi, std::vector<std::uint32_t>& out) const {
+    visit_nodes_near(ReachBox{.lo = lo, .hi = hi}, nullptr,
+                     [&](std::uint32_t j, const Vec3&, double) { out.push_back(j); });
   }
 
+  /// A box for visit_nodes_near: with `grow`, the nodes whose disk can meet it, else the
+  /// nodes whose sample lies in it; nodes of radius below min_radius may be left out.
+  struct ReachBox {
+    Vec3 lo{}, hi{};
+    double min_radius = 0.0;
+    bool grow = true;
+  };
+  /// Calls visit(node, position, radius) once for every non-root, non-drain node near box `a`
+  /// or box `b` (null: none) in the sense of ReachBox: a superset, every node of the grid
+  /// cells the boxes meet (grown by the largest radius of each band), in grid order. The
+  /// positions and radii are read from the grid's own copy, in memory order.
+  template <class Visit>
+  void visit_nodes_near(const ReachBox& a, const ReachBox* b, Visit&& visit) const;
+
+ private:
+  struct GridBand;
+  struct CellRange {
+    std::array<std::uint32_t, 3> lo{}, hi{};  // inclusive
+    bool empty = true;
+  };
+  [[nodiscard]] static CellRange cell_range(const GridBand& band, const ReachBox* box);
+
   const MultiTriangulation* mt_;
+  // Node j's block in links_data_ from links_[j].first: its predecessors, successors, created
+  // triangles, their destroyers, floor triangles, their creators.
+  struct NodeLinks {
+    std::size_t first = 0;
+    std::uint32_t predecessors = 0, successors = 0, created = 0, floor = 0;
+  };
+  std::vector<NodeLinks> links_;
+  std::vector<std::uint32_t> links_data_;
   std::vector<std::uint32_t> pred_first_, pred_;
-  std::vector<std::uint32_t> succ_first_, succ_;
-  std::vector<std::uint32_t> created_first_, created_;
-  std::vector<std::uint32_t> floor_first_, floor_;
   std::vector<Vec3> node_position_;
   std::vector<double> node_radius_;
   double max_node_radius_ = 0.0;
-  double focus_radius_ = 0.0;
-  std::vector<std::uint32_t> wide_nodes_;  // radius > focus_radius_, ascending
   std::vector<double> level_radii_;
-  // Uniform grid over the node samples.
-  Vec3 grid_lo_, grid_hi_;
-  double grid_cell_ = 1.0;
-  std::array<std::uint32_t, 3> grid_dims_{1, 1, 1};
+  // One uniform grid over the node samples per radius band (radii within a factor of 2), so
+  // that a focus query grows the box by each band's own largest radius; all the bands' cells
+  // in one CSR.
+  struct GridBand {
+    double reach = 0.0;  // largest node radius of the band
+    Vec3 lo{}, hi{};     // bounding box of its samples
+    double cell = 1.0;
+    std::array<std::uint32_t, 3> dims{1, 1, 1};
+    std::uint32_t nodes = 0;
+    std::uint32_t first_cell = 0;
+  };
+  std::vector<GridBand> bands_;
   std::vector<std::uint32_t> cell_first_, cell_nodes_;
+  struct GridPoint {
+    Vec3 position;
+    double radius;
+  };
+  std::vector<GridPoint> cell_points_;  // parallel to cell_nodes_
 };
+
+template <class Visit>
+void MtGraph::visit_nodes_near(const ReachBox& a, const ReachBox* b, Visit&& visit) const {
+  for (const GridBand& band : bands_) {
+    const CellRange ra = cell_range(band, &a), rb = cell_range(band, b);
+    if (ra.empty && rb.empty) continue;
+    const auto inside = [](const CellRange& r, int axis, std::uint32_t c) {
+      return !r.empty && c >= r.lo[axis] && c <= r.hi[axis];
+    };
+    // The union of the two ranges, each cell once: rows of either, and per row the x span of
+    // each range that holds the row, merged when they overlap.
+    const auto lo = [&](int axis) {
+      return std::min(ra.empty ? ~0U : ra.lo[axis], rb.empty ? ~0U : rb.lo[axis]);
+    };
+    const auto hi = [&](int axis) {
+      return std::max(ra.empty ? 0U : ra.hi[axis], rb.empty ? 0U : rb.hi[axis]);
+    };
+    const auto span_of = [&](std::uint32_t row, std::uint32_t x0, std::uint32_t x1) {
+      for (std::uint32_t i = cell_first_[row + x0]; i < cell_first_[row + x1 + 1]; ++i)
+        visit(cell_nodes_[i], cell_points_[i].position, cell_points_[i].radius);
+    };
+    for (std::uint32_t z = lo(2); z <= hi(2); ++z) {
+      for (std::uint32_t y = lo(1); y <= hi(1); ++y) {
+        const bool in_a = inside(ra, 2, z) && inside(ra, 1, y), in_b = inside(rb, 2, z) && inside(rb, 1, y);
+        const std::uint32_t row = band.first_cell + (z * band.dims[1] + y) * band.dims[0];
+        if (in_a && in_b && ra.lo[0] <= rb.hi[0] + 1 && rb.lo[0] <= ra.hi[0] + 1) {
+          span_of(row, std::min(ra.lo[0], rb.lo[0]), std::max(ra.hi[0], rb.hi[0]));
+        } else {
+          if (in_a) span_of(row, ra.lo[0], ra.hi[0]);
+          if (in_b) span_of(row, rb.lo[0], rb.hi[0]);
+        }
+      }
+    }
+  }
+}
 
 /// Empty when `applied` (one flag per node) is a valid front: the root applied, the drain
 /// not, every applied node's predecessors applied; else the first violation.
