@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <queue>
 
 namespace hpdsmt {
@@ -33,28 +34,76 @@ constexpr double above = 1.0 + 1e-9;
 
 double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) { return segment_distance(p, a, b); }
 
-FaceAdjacency::FaceAdjacency(const TriangleMesh& mesh)
-    : neighbor(3 * static_cast<std::size_t>(mesh.n_faces())), corner(3 * static_cast<std::size_t>(mesh.n_faces())) {
-  for (std::uint32_t f = 0; f < mesh.n_faces(); ++f) {
-    Halfedge h = mesh.halfedge(Face(f));
+FaceAdjacency::FaceAdjacency(const TriangleMesh& mesh) : FaceAdjacency(mesh, [&mesh] {
+  std::vector<std::uint32_t> identity(mesh.n_faces());
+  std::iota(identity.begin(), identity.end(), 0U);
+  return identity;
+}()) {}
+
+FaceAdjacency::FaceAdjacency(const TriangleMesh& mesh, const std::vector<std::uint32_t>& order)
+    : faces(mesh.n_faces()) {
+  std::vector<std::uint32_t> rank(mesh.n_faces());
+  for (std::uint32_t i = 0; i < order.size(); ++i) rank[order[i]] = i;
+  for (std::uint32_t i = 0; i < order.size(); ++i) {
+    Halfedge h = mesh.halfedge(Face(order[i]));
     for (std::uint32_t k = 0; k < 3; ++k) {
       const Face g = mesh.face(TriangleMesh::opposite(h));
-      neighbor[3 * f + k] = g.is_valid() ? g.idx : Face::invalid_index;
-      corner[3 * f + k] = mesh.from_vertex(h).idx;
+      faces[i].neighbor[k] = g.is_valid() ? rank[g.idx] : Face::invalid_index;
+      faces[i].corner[k] = mesh.position(mesh.from_vertex(h));
       h = mesh.next(h);
     }
   }
+}
+
+std::vector<std::uint32_t> spatial_face_order(const TriangleMesh& mesh) {
+  const std::uint32_t nf = mesh.n_faces();
+  std::vector<Vec3> centroid(nf);
+  Vec3 lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+          std::numeric_limits<double>::infinity()};
+  Vec3 hi = -lo;
+  for (std::uint32_t f = 0; f < nf; ++f) {
+    const auto v = mesh.vertices(Face(f));
+    centroid[f] = (mesh.position(v[0]) + mesh.position(v[1]) + mesh.position(v[2])) * (1.0 / 3.0);
+    for (std::size_t a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], centroid[f][a]);
+      hi[a] = std::max(hi[a], centroid[f][a]);
+    }
+  }
+  // 21 bits per axis, interleaved.
+  const auto spread = [](std::uint64_t x) {
+    x &= 0x1fffffULL;
+    x = (x | x << 32) & 0x1f00000000ffffULL;
+    x = (x | x << 16) & 0x1f0000ff0000ffULL;
+    x = (x | x << 8) & 0x100f00f00f00f00fULL;
+    x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+    x = (x | x << 2) & 0x1249249249249249ULL;
+    return x;
+  };
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(nf);
+  for (std::uint32_t f = 0; f < nf; ++f) {
+    std::uint64_t key = 0;
+    for (std::size_t a = 0; a < 3; ++a) {
+      const double extent = hi[a] - lo[a];
+      const double t = extent > 0.0 ? (centroid[f][a] - lo[a]) / extent : 0.0;
+      key |= spread(static_cast<std::uint64_t>(std::clamp(t, 0.0, 1.0) * 2097151.0)) << a;
+    }
+    keys[f] = {key, f};
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<std::uint32_t> order(nf);
+  for (std::uint32_t i = 0; i < nf; ++i) order[i] = keys[i].second;
+  return order;
 }
 
 NeighborhoodQuery::NeighborhoodQuery(const TriangleMesh& mesh)
     : NeighborhoodQuery(mesh, std::make_shared<const FaceAdjacency>(mesh)) {}
 
 NeighborhoodQuery::NeighborhoodQuery(const TriangleMesh& mesh, std::shared_ptr<const FaceAdjacency> adjacency)
-    : mesh_(mesh), adjacency_(std::move(adjacency)), stamp_(mesh.n_faces(), 0), best_(mesh.n_faces(), 0.0) {}
+    : mesh_(mesh), adjacency_(std::move(adjacency)), marks_(adjacency_->faces.size()) {}
 
 bool NeighborhoodQuery::next_generation() {
   if (++generation_ == 0) {
-    std::fill(stamp_.begin(), stamp_.end(), 0);
+    for (Mark& m : marks_) m.stamp = 0;
     generation_ = 1;
   }
   return true;
@@ -63,27 +112,25 @@ bool NeighborhoodQuery::next_generation() {
 const std::vector<std::uint32_t>& NeighborhoodQuery::faces_within(const Vec3& center, std::uint32_t start_face,
                                                                   double radius) {
   next_generation();
-  const std::uint32_t* neighbor = adjacency_->neighbor.data();
-  const std::uint32_t* corner = adjacency_->corner.data();
-  const Vec3* points = mesh_.positions().data();
+  const FaceAdjacency::Record* faces = adjacency_->faces.data();
+  Mark* marks = marks_.data();
   const double r2_in = radius * radius * below;
   const double r2_out = radius * radius * above;
   faces_.clear();
   stack_.clear();
-  stamp_[start_face] = generation_;
+  marks[start_face].stamp = generation_;
   faces_.push_back(start_face);
   stack_.push_back(start_face);
   while (!stack_.empty()) {
     const std::uint32_t f = stack_.back();
     stack_.pop_back();
+    const FaceAdjacency::Record& rec = faces[f];
     for (std::uint32_t k = 0; k < 3; ++k) {
-      const std::uint32_t g = neighbor[3 * f + k];
-      if (g != Face::invalid_index && stamp_[g] != generation_) {
-        const Vec3& a = points[corner[3 * f + k]];
-        const Vec3& b = points[corner[3 * f + (k == 2 ? 0 : k + 1)]];
-        const double d2 = segment_distance2(center, a, b);
+      const std::uint32_t g = rec.neighbor[k];
+      if (g != Face::invalid_index && marks[g].stamp != generation_) {
+        const double d2 = segment_distance2(center, rec.corner[k], rec.corner[k == 2 ? 0 : k + 1]);
         if (d2 < r2_in || (d2 <= r2_out && std::sqrt(d2) < radius)) {
-          stamp_[g] = generation_;
+          marks[g].stamp = generation_;
           faces_.push_back(g);
           stack_.push_back(g);
         }
@@ -97,9 +144,9 @@ template <bool kToTarget>
 double NeighborhoodQuery::bottleneck_flood(const Vec3& center, std::uint32_t start_face, std::uint32_t target_face,
                                            double limit) {
   next_generation();
-  const std::uint32_t* neighbor = adjacency_->neighbor.data();
-  const std::uint32_t* corner = adjacency_->corner.data();
-  const Vec3* points = mesh_.positions().data();
+  const FaceAdjacency::Record* faces = adjacency_->faces.data();
+  Mark* marks = marks_.data();
+  const std::uint32_t generation = generation_;
   const double limit2_out = limit * limit * above;
   if (!kToTarget) entries_.clear();
   std::vector<HeapItem>& heap = heap_;
@@ -108,35 +155,34 @@ double NeighborhoodQuery::bottleneck_flood(const Vec3& center, std::uint32_t sta
     heap.emplace_back(d, f);
     std::push_heap(heap.begin(), heap.end(), std::greater<>());
   };
-  // stamp_ == generation_: tentative value in best_; finished faces are marked in entries_.
-  stamp_[start_face] = generation_;
-  best_[start_face] = 0.0;
+  // stamp == generation: tentative value in best; finished faces have best -1.
+  marks[start_face] = {0.0, generation};
   push(0.0, start_face);
   while (!heap.empty()) {
     std::pop_heap(heap.begin(), heap.end(), std::greater<>());
     const auto [d, f] = heap.back();
     heap.pop_back();
-    if (d > best_[f]) continue;
-    if (best_[f] < 0.0) continue;  // already finished
+    Mark& mf = marks[f];
+    if (d > mf.best) continue;
+    if (mf.best < 0.0) continue;  // already finished
     if (kToTarget) {
       if (f == target_face) return d;
     } else {
       entries_.emplace_back(f, d);
     }
-    best_[f] = -1.0;  // finished
+    mf.best = -1.0;  // finished
+    const FaceAdjacency::Record& rec = faces[f];
     for (std::uint32_t k = 0; k < 3; ++k) {
-      const std::uint32_t g = neighbor[3 * f + k];
+      const std::uint32_t g = rec.neighbor[k];
       if (g != Face::invalid_index) {
-        const bool seen = stamp_[g] == generation_;
-        if (!seen || best_[g] >= 0.0) {
-          const Vec3& a = points[corner[3 * f + k]];
-          const Vec3& b = points[corner[3 * f + (k == 2 ? 0 : k + 1)]];
-          const double d2 = segment_distance2(center, a, b);
+        Mark& mg = marks[g];
+        const bool seen = mg.stamp == generation;
+        if (!seen || mg.best >= 0.0) {
+          const double d2 = segment_distance2(center, rec.corner[k], rec.corner[k == 2 ? 0 : k + 1]);
           if (d2 > limit2_out) continue;  // sqrt(d2) >= limit: not entered below the limit
           const double enter = std::max(d, std::sqrt(d2));
-          if (enter < limit && (!seen || enter < best_[g])) {
-            stamp_[g] = generation_;
-            best_[g] = enter;
+          if (enter < limit && (!seen || enter < mg.best)) {
+            mg = {enter, generation};
             push(enter, g);
           }
         }

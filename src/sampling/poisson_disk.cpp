@@ -112,22 +112,25 @@ class SampleGrid {
 
 class LevelSampler {
  public:
+  // The sampler numbers the faces as `adjacency` does (`order`: its faces in mesh order), and
+  // so do `geometry`, `samples_in_face` and the samples' faces.
   LevelSampler(const TriangleMesh& mesh, std::vector<Sample>& samples,
                std::vector<std::vector<std::uint32_t>>& samples_in_face, const std::vector<FaceGeometry>& geometry,
+               std::shared_ptr<const FaceAdjacency> adjacency, const std::vector<std::uint32_t>& order,
                const SamplingOptions& options)
       : mesh_(mesh),
         samples_(samples),
         samples_in_face_(samples_in_face),
         geometry_(geometry),
+        order_(order),
         options_(options),
-        adjacency_(std::make_shared<const FaceAdjacency>(mesh)),
+        adjacency_(std::move(adjacency)),
         queries_([this] { return NeighborhoodQuery(mesh_, adjacency_); }),
         disks_(mesh.n_faces()),
         bound_(mesh.n_faces(), kInf) {
     for (const FaceGeometry& g : geometry_) total_area_ += g.area;
   }
 
-  [[nodiscard]] const std::shared_ptr<const FaceAdjacency>& adjacency() const { return adjacency_; }
   /// Per face, the registered neighbourhoods with entry radius below the current level's
   /// flood limit, in sample order.
   [[nodiscard]] const std::vector<std::vector<Ball>>& disks() const { return disks_; }
@@ -180,6 +183,9 @@ class LevelSampler {
         }
       });
       for (const auto& part : open) fragments.insert(fragments.end(), part.begin(), part.end());
+      // In the mesh's face order, whatever the sampler's numbering.
+      std::sort(fragments.begin(), fragments.end(),
+                [&](const Fragment& x, const Fragment& y) { return order_[x.face] < order_[y.face]; });
     }
 
     const std::size_t before = samples_.size();
@@ -719,6 +725,7 @@ class LevelSampler {
   std::vector<Sample>& samples_;
   std::vector<std::vector<std::uint32_t>>& samples_in_face_;
   const std::vector<FaceGeometry>& geometry_;
+  const std::vector<std::uint32_t>& order_;
   const SamplingOptions& options_;
   std::shared_ptr<const FaceAdjacency> adjacency_;
   tbb::enumerable_thread_specific<NeighborhoodQuery> queries_;
@@ -958,16 +965,24 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
   result.ratio = options.ratio;
   const auto t_start = Clock::now();
 
+  // The sampler numbers the faces along a space-filling curve (face order[i] is its face i),
+  // so that the floods and the per-face lists of nearby faces share the cache; the samples
+  // get the mesh's face numbers back at the end.
+  const std::vector<std::uint32_t> order = spatial_face_order(mesh);
   std::vector<FaceGeometry> geometry(mesh.n_faces());
   double area = 0.0;
   for (Face f : mesh.faces()) {
     const auto v = mesh.vertices(f);
-    FaceGeometry& g = geometry[f.idx];
+    const Vec3 a = mesh.position(v[0]);
+    area += 0.5 * norm(cross(mesh.position(v[1]) - a, mesh.position(v[2]) - a));
+  }
+  for (std::uint32_t i = 0; i < mesh.n_faces(); ++i) {
+    const auto v = mesh.vertices(Face(order[i]));
+    FaceGeometry& g = geometry[i];
     g.a = mesh.position(v[0]);
     g.ab = mesh.position(v[1]) - g.a;
     g.ac = mesh.position(v[2]) - g.a;
     g.area = 0.5 * norm(cross(g.ab, g.ac));
-    area += g.area;
   }
 
   double finest = options.finest_radius;
@@ -1016,8 +1031,8 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
   {
     const auto t0 = Clock::now();
     double grading = 0.0;
-    LevelSampler sampler(mesh, samples, samples_in_face, geometry, options);
-    const std::shared_ptr<const FaceAdjacency>& adjacency = sampler.adjacency();
+    const auto adjacency = std::make_shared<const FaceAdjacency>(mesh, order);
+    LevelSampler sampler(mesh, samples, samples_in_face, geometry, adjacency, order, options);
     ClosePairs close_pairs;
     const auto radius_of = [&](std::uint32_t w) {
       return finest * std::pow(options.ratio, -static_cast<double>(n_levels - w));
@@ -1035,7 +1050,7 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
         if (!candidates.empty()) {
           std::vector<SurfacePoint> where;
           where.reserve(samples.size());
-          for (const Sample& smp : samples) where.push_back(smp.where);
+          for (const Sample& smp : samples) where.push_back({order[smp.where.face], smp.where.u, smp.where.v});
           const MisplacedPairs mp = count_misplaced_pairs(mesh, where, candidates, info.covering_radius);
           info.close_pairs = mp.candidates;
           info.misplaced_pairs = mp.misplaced;
@@ -1051,13 +1066,13 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
       // prefix they end is conflict-free at that radius) and beta = +inf.
       const double limit = w == 1 ? 4.0 * info.covering_radius : result.levels[w - 2].covering_radius;
       const auto end = static_cast<std::uint32_t>(samples.size());
-      const std::vector<std::uint32_t> order =
+      const std::vector<std::uint32_t> graded_level =
           w > 1 && limit <= flood_limit
               ? grade_level_from_lists(samples, samples_in_face, sampler.disks(), begin, end, limit, info.ungraded)
               : grade_level(mesh, adjacency, samples, samples_in_face, begin, end, limit, w == 1, info.ungraded);
       const double beta = w == 1 ? std::numeric_limits<double>::infinity() : limit;
       for (std::uint32_t s = begin; s < end; ++s) samples[s].beta = beta;
-      graded.insert(graded.end(), order.begin(), order.end());
+      graded.insert(graded.end(), graded_level.begin(), graded_level.end());
       grading += seconds_since(tg);
     }
     result.seconds_grading = grading;
@@ -1066,7 +1081,10 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
   {
     const auto t0 = Clock::now();
     result.samples.reserve(samples.size());
-    for (std::uint32_t s : graded) result.samples.push_back(samples[s]);
+    for (std::uint32_t s : graded) {
+      result.samples.push_back(samples[s]);
+      result.samples.back().where.face = order[samples[s].where.face];
+    }
     result.seconds_grading += seconds_since(t0);
   }
   (void)t_start;

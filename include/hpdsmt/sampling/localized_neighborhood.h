@@ -14,6 +14,7 @@
 // inflating neighbourhood first reaches q (used for grading, §6.3).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <utility>
@@ -26,14 +27,27 @@ namespace hpdsmt {
 /// Distance from p to the segment [a, b].
 double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b);
 
-/// Flat face adjacency of a mesh for the floods: for face f and its k-th halfedge h (from
-/// halfedge(f), following next), neighbor[3f+k] is the face across h (or invalid) and
-/// corner[3f+k] is from_vertex(h). Immutable once built; share it between queries.
+/// Flat face adjacency of a mesh for the floods, in a numbering of its own: record i is mesh
+/// face order[i] (the identity without `order`), and for its k-th halfedge h (from
+/// halfedge(f), following next) faces[i].neighbor[k] is the record of the face across h (or
+/// invalid) and faces[i].corner[k] the position of from_vertex(h), so that a flood step reads
+/// one record. A numbering in which neighbouring faces are close (see spatial_face_order)
+/// keeps the floods in cache. The queries below take and return faces in this numbering.
+/// Immutable once built; share it between queries.
 struct FaceAdjacency {
   explicit FaceAdjacency(const TriangleMesh& mesh);
-  std::vector<std::uint32_t> neighbor;
-  std::vector<std::uint32_t> corner;
+  /// `order`: a permutation of the mesh's faces.
+  FaceAdjacency(const TriangleMesh& mesh, const std::vector<std::uint32_t>& order);
+  struct Record {
+    std::array<Vec3, 3> corner;
+    std::array<std::uint32_t, 3> neighbor;
+  };
+  std::vector<Record> faces;
 };
+
+/// The faces sorted along a Morton curve of their centroids (ties by index): a numbering in
+/// which faces close on the surface are mostly close, for FaceAdjacency.
+[[nodiscard]] std::vector<std::uint32_t> spatial_face_order(const TriangleMesh& mesh);
 
 /// Reusable flood state for one mesh (not thread-safe: one per thread).
 class NeighborhoodQuery {
@@ -47,7 +61,7 @@ class NeighborhoodQuery {
   const std::vector<std::uint32_t>& faces_within(const Vec3& center, std::uint32_t start_face, double radius);
 
   /// For each face reached with entry radius < limit: (face, entry radius), start face with 0.
-  /// Sorted by entry radius, ties by face index.
+  /// Sorted by entry radius, ties by face (in the adjacency's numbering).
   const std::vector<std::pair<std::uint32_t, double>>& entry_radii(const Vec3& center, std::uint32_t start_face,
                                                                     double limit);
 
@@ -64,11 +78,16 @@ class NeighborhoodQuery {
 
   const TriangleMesh& mesh_;
   std::shared_ptr<const FaceAdjacency> adjacency_;
-  std::vector<std::uint32_t> stamp_;
+  // Per face: the generation of the query that last reached it, and (bottleneck floods) its
+  // tentative entry radius, -1 once finished.
+  struct Mark {
+    double best = 0.0;
+    std::uint32_t stamp = 0;
+  };
+  std::vector<Mark> marks_;
   std::uint32_t generation_ = 0;
   std::vector<std::uint32_t> faces_;
   std::vector<std::uint32_t> stack_;
-  std::vector<double> best_;
   std::vector<std::pair<std::uint32_t, double>> entries_;
   using HeapItem = std::pair<double, std::uint32_t>;
   std::vector<HeapItem> heap_;
