@@ -190,6 +190,7 @@ class LevelSampler {
 
     const std::size_t before = samples_.size();
     std::vector<double> cumulative;
+    std::vector<std::uint32_t> guide;
     std::vector<Fragment> next;
     std::vector<Refined> refined;
     std::vector<Dart> darts;
@@ -244,15 +245,30 @@ class LevelSampler {
       }
       // ... placed, and those landing in a ball registered before the round rejected, in
       // parallel (the balls only grow, so the sequential pass would reject them too), ...
+      // The fragment of a dart is the first whose cumulative area exceeds its pick (as
+      // std::upper_bound finds it), looked up from a guide table: guide[j] is the first
+      // fragment whose cumulative area exceeds the threshold j total / n, a lower bound for
+      // every pick at or above that threshold.
+      const std::size_t n_guide = cumulative.size();
+      const auto threshold = [&](std::size_t j) {
+        return total * static_cast<double>(j) / static_cast<double>(n_guide);
+      };
+      guide.resize(n_guide);
+      for (std::size_t j = 0, i = 0; j < n_guide; ++j) {
+        const double t = threshold(j);
+        while (i < n_guide && !(t < cumulative[i])) ++i;
+        guide[j] = static_cast<std::uint32_t>(i);
+      }
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, darts.size(), 1024),
                         [&](const tbb::blocked_range<std::size_t>& range) {
                           for (std::size_t k = range.begin(); k < range.end(); ++k) {
                             Dart& dart = darts[k];
-                            const std::size_t i = std::min<std::size_t>(
-                                static_cast<std::size_t>(
-                                    std::upper_bound(cumulative.begin(), cumulative.end(), dart.pick) -
-                                    cumulative.begin()),
-                                fragments.size() - 1);
+                            auto j = std::min(n_guide - 1, static_cast<std::size_t>(dart.pick / total *
+                                                                                    static_cast<double>(n_guide)));
+                            while (j > 0 && threshold(j) > dart.pick) --j;
+                            std::size_t i = guide[j];
+                            while (i < n_guide && !(dart.pick < cumulative[i])) ++i;
+                            i = std::min(i, fragments.size() - 1);
                             const Fragment& frag = fragments[i];
                             dart.where.face = frag.face;
                             dart.where.u = frag.u[0] + dart.r1 * (frag.u[1] - frag.u[0]) +
@@ -348,7 +364,8 @@ class LevelSampler {
   // What the refinement of one chunk of fragments produced.
   struct Refined {
     std::vector<Fragment> kept;
-    std::vector<Ball> near;  // scratch: the balls meeting the fragment being refined
+    std::vector<Ball> near;            // scratch: the balls meeting the fragment being refined
+    std::vector<std::uint8_t> masks;  // scratch: which of its corners and midpoints each holds
     std::size_t blocked = 0;
     std::size_t unresolved = 0;
     std::size_t asymmetric = 0;
@@ -381,7 +398,32 @@ class LevelSampler {
       }
     }
     const std::span<const Ball> near(out.near);
-    if (frag.checked != all_balls.size() && covered(frag, near)) return;
+    // The fragment's corners and edge midpoints (its children's corners), and which of them
+    // each ball holds: the first stage of covered() for the fragment and its four children.
+    const double mu[3] = {0.5 * (frag.u[0] + frag.u[1]), 0.5 * (frag.u[1] + frag.u[2]),
+                          0.5 * (frag.u[2] + frag.u[0])};
+    const double mv[3] = {0.5 * (frag.v[0] + frag.v[1]), 0.5 * (frag.v[1] + frag.v[2]),
+                          0.5 * (frag.v[2] + frag.v[0])};
+    const std::array<Vec3, 6> pts = {point(frag.face, frag.u[0], frag.v[0]), point(frag.face, frag.u[1], frag.v[1]),
+                                     point(frag.face, frag.u[2], frag.v[2]), point(frag.face, mu[0], mv[0]),
+                                     point(frag.face, mu[1], mv[1]),         point(frag.face, mu[2], mv[2])};
+    out.masks.clear();
+    for (const Ball& ball : near) {
+      unsigned mask = 0;
+      for (unsigned k = 0; k < 6; ++k) mask |= squared_distance(ball.p, pts[k]) < radius2_ ? 1U << k : 0U;
+      out.masks.push_back(static_cast<std::uint8_t>(mask));
+    }
+    // covered() of the sub-triangle with corners pts[a], pts[b], pts[c].
+    const auto covered_by = [&](unsigned a, unsigned b, unsigned c) {
+      const unsigned bits = (1U << a) | (1U << b) | (1U << c);
+      unsigned held = 0;
+      for (const std::uint8_t m : out.masks) {
+        if ((m & bits) == bits) return true;
+        held |= m;
+      }
+      return (held & bits) == bits && covered_clipped(pts[a], pts[b], pts[c], near, nullptr);
+    };
+    if (frag.checked != all_balls.size() && covered_by(0, 1, 2)) return;
     if (static_cast<int>(frag.depth) >= options_.max_fragment_depth) {
       if (blocked(frag, near, true, query, out.cover)) {
         ++out.blocked;
@@ -395,10 +437,6 @@ class LevelSampler {
       ++out.asymmetric;
       return;
     }
-    const double mu[3] = {0.5 * (frag.u[0] + frag.u[1]), 0.5 * (frag.u[1] + frag.u[2]),
-                          0.5 * (frag.u[2] + frag.u[0])};
-    const double mv[3] = {0.5 * (frag.v[0] + frag.v[1]), 0.5 * (frag.v[1] + frag.v[2]),
-                          0.5 * (frag.v[2] + frag.v[0])};
     const std::uint32_t d = frag.depth + 1;
     Fragment children[4] = {
         {frag.face, d, {frag.u[0], mu[0], mu[2]}, {frag.v[0], mv[0], mv[2]}},
@@ -406,15 +444,17 @@ class LevelSampler {
         {frag.face, d, {mu[2], mu[1], frag.u[2]}, {mv[2], mv[1], frag.v[2]}},
         {frag.face, d, {mu[0], mu[1], mu[2]}, {mv[0], mv[1], mv[2]}},
     };
-    for (Fragment& c : children) {
-      if (!covered(c, near)) {
-        c.checked = static_cast<std::uint32_t>(all_balls.size());
-        out.kept.push_back(c);
+    // The children's corners in pts, in their corner order.
+    constexpr std::array<std::array<unsigned, 3>, 4> corners = {{{0, 3, 5}, {3, 1, 4}, {5, 4, 2}, {3, 4, 5}}};
+    for (std::size_t i = 0; i < 4; ++i) {
+      if (!covered_by(corners[i][0], corners[i][1], corners[i][2])) {
+        children[i].checked = static_cast<std::uint32_t>(all_balls.size());
+        out.kept.push_back(children[i]);
       }
     }
   }
 
-  Vec3 point(std::uint32_t face, double u, double v) const {
+  [[gnu::always_inline]] Vec3 point(std::uint32_t face, double u, double v) const {
     const FaceGeometry& g = geometry_[face];
     return g.a + g.ab * u + g.ac * v;
   }
@@ -487,6 +527,13 @@ class LevelSampler {
     }
     // A corner in no ball is an uncovered point (this also settles fewer than two balls).
     if (!(held0 && held1 && held2)) return false;
+    return covered_clipped(c0, c1, c2, all_balls, bound);
+  }
+
+  // The rest of covered() for a fragment with corners c0, c1, c2, each in some ball, none of
+  // the balls holding all three.
+  bool covered_clipped(const Vec3& c0, const Vec3& c1, const Vec3& c2, std::span<const Ball> all_balls,
+                       double* bound) const {
     // Only the balls meeting the fragment matter: dropping a ball that holds no point of
     // the fragment leaves the union over the fragment unchanged. A ball whose centre is at
     // least r + R from the centroid (R: the fragment's circumradius about it) holds none.
