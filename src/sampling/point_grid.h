@@ -12,9 +12,12 @@
 
 namespace hpdsmt {
 
-// Uniform grid hash over cells of size h; neighbours within h are in the 27 cells around.
+// Uniform grid hash over cells of size h; neighbours within h are in the 27 cells around, and
+// those within a <= h / 2 in the (at most 2 x 2 x 2) cells meeting the cube [p - a, p + a].
 class PointGrid {
  public:
+  /// An empty grid with cells of size h (0: none yet).
+  explicit PointGrid(double h = 0.0) : h_(h) {}
   PointGrid(const std::vector<Vec3>& points, double h) : h_(h) {
     for (std::uint32_t i = 0; i < points.size(); ++i) cells_[key(cell(points[i]))].push_back(i);
   }
@@ -35,6 +38,35 @@ class PointGrid {
         }
       }
     }
+  }
+  [[nodiscard]] double cell_size() const { return h_; }
+  /// f(j) for every point j in the cells meeting the cube [p - a, p + a] (a hair wider,
+  /// against the rounding of p +- a), so for every point closer than a to p.
+  template <class F>
+  void for_each_in_box(const Vec3& p, double a, F&& f) const {
+    (void)any_in_box(p, a, [&f](std::uint32_t j) {
+      f(j);
+      return false;
+    });
+  }
+  /// True when pred(j) holds for some point j of those cells (stops at the first).
+  template <class F>
+  [[nodiscard]] bool any_in_box(const Vec3& p, double a, F&& pred) const {
+    const double w = a * (1.0 + 1e-6);
+    const auto lo = cell(p - Vec3{w, w, w});
+    const auto hi = cell(p + Vec3{w, w, w});
+    for (long i = lo[0]; i <= hi[0]; ++i) {
+      for (long j = lo[1]; j <= hi[1]; ++j) {
+        for (long k = lo[2]; k <= hi[2]; ++k) {
+          const auto it = cells_.find(key({i, j, k}));
+          if (it == cells_.end()) continue;
+          for (std::uint32_t id : it->second) {
+            if (pred(id)) return true;
+          }
+        }
+      }
+    }
+    return false;
   }
   /// True when pred(j) holds for some point j in the 27 cells around p (stops at the first).
   template <class F>

@@ -11,7 +11,6 @@
 #include <sstream>
 #include <tuple>
 
-#include <unordered_map>
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/blocked_range.h>
@@ -71,43 +70,18 @@ struct FaceGeometry {
 class SampleGrid {
  public:
   void prepare(const std::vector<Vec3>& positions, double radius) {
-    if (h_ > 0.0 && 4.0 * radius >= h_) return;
-    h_ = 2.0 * radius;
-    cells_.clear();
-    for (std::uint32_t i = 0; i < positions.size(); ++i) insert(i, positions[i]);
+    if (grid_.cell_size() > 0.0 && 4.0 * radius >= grid_.cell_size()) return;
+    grid_ = PointGrid(positions, 2.0 * radius);
   }
-  void insert(std::uint32_t id, const Vec3& p) { cells_[pack(cell(p))].push_back(id); }
+  void insert(std::uint32_t id, const Vec3& p) { grid_.insert(id, p); }
   /// True when some sample is closer than r to x (r at most half the cell size).
   [[nodiscard]] bool any_within(const Vec3& x, double r, const std::vector<Vec3>& positions) const {
     const double r2 = r * r;
-    const double a = r * (1.0 + 1e-6);  // a hair wider, against the rounding of x +- r
-    const auto lo = cell(x - Vec3{a, a, a});
-    const auto hi = cell(x + Vec3{a, a, a});
-    for (long i = lo[0]; i <= hi[0]; ++i) {
-      for (long j = lo[1]; j <= hi[1]; ++j) {
-        for (long k = lo[2]; k <= hi[2]; ++k) {
-          const auto it = cells_.find(pack({i, j, k}));
-          if (it == cells_.end()) continue;
-          for (std::uint32_t s : it->second) {
-            if (squared_distance(positions[s], x) < r2) return true;
-          }
-        }
-      }
-    }
-    return false;
+    return grid_.any_in_box(x, r, [&](std::uint32_t s) { return squared_distance(positions[s], x) < r2; });
   }
 
  private:
-  [[nodiscard]] std::array<long, 3> cell(const Vec3& p) const {
-    return {static_cast<long>(std::floor(p.x / h_)), static_cast<long>(std::floor(p.y / h_)),
-            static_cast<long>(std::floor(p.z / h_))};
-  }
-  static std::uint64_t pack(const std::array<long, 3>& c) {
-    const auto u = [](long v) { return static_cast<std::uint64_t>(v) & 0x1fffffULL; };
-    return (u(c[0]) << 42) | (u(c[1]) << 21) | u(c[2]);
-  }
-  double h_ = 0.0;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
+  PointGrid grid_;
 };
 
 class LevelSampler {
@@ -281,17 +255,23 @@ class LevelSampler {
       // ... and the others tried in order, in batches whose floods run in parallel ahead
       // (a flood depends on the mesh only). A batch takes the next darts that are in no
       // ball now; its size keeps the speculative flood work small when the floods are large.
+      // (A dart not rejected before the round can only be in the balls of the round's
+      // samples, and one taken into a batch only in those of the samples added since.)
+      const auto round_first = static_cast<std::uint32_t>(samples_.size());
       for (std::size_t k = 0; k < darts.size();) {
         batch.clear();
+        const auto batch_first = static_cast<std::uint32_t>(samples_.size());
         std::size_t j = k;
         for (; j < darts.size() && batch.size() < flood_batch; ++j) {
-          if (!darts[j].rejected && !in_some_ball(darts[j].where)) batch.push_back(static_cast<std::uint32_t>(j));
+          if (!darts[j].rejected && !in_some_ball(darts[j].where, round_first)) {
+            batch.push_back(static_cast<std::uint32_t>(j));
+          }
         }
         flood_batch_of(darts, batch);
         for (std::size_t b = 0; k < j; ++k) {
           ++info.darts;
           if (b < batch.size() && batch[b] == k) {
-            if (!try_insert(darts[k].where, floods_[b], level, info)) ++info.rejected_darts;
+            if (!try_insert(darts[k].where, floods_[b], batch_first, level, info)) ++info.rejected_darts;
             ++b;
           } else {
             ++info.rejected_darts;
@@ -727,22 +707,25 @@ class LevelSampler {
     return true;
   }
 
-  // True when the point lies in a registered neighbourhood N_r.
-  bool in_some_ball(const SurfacePoint& where) const {
+  // True when the point lies in a registered neighbourhood N_r, of a sample `since` or later
+  // (the lists are in sample order, so those are at their ends).
+  bool in_some_ball(const SurfacePoint& where, std::uint32_t since = 0) const {
     const Vec3 q = point(where.face, where.u, where.v);
-    for (const Ball& ball : disks_[where.face]) {
-      if (ball.enter < radius_ && squared_distance(ball.p, q) < radius2_) return true;
+    const std::vector<Ball>& balls = disks_[where.face];
+    for (auto it = balls.rbegin(); it != balls.rend() && it->id >= since; ++it) {
+      if (it->enter < radius_ && squared_distance(it->p, q) < radius2_) return true;
     }
     return false;
   }
 
   // `reach`: the entry radii of the point's neighbourhood up to the flood limit (for the
   // later levels and the grading), as entry_radii gives them.
+  // `since`: the point lies in no neighbourhood of the samples before it.
   bool try_insert(const SurfacePoint& where, std::span<const std::pair<std::uint32_t, double>> reach,
-                  std::uint32_t level, SamplingLevel& info) {
+                  std::uint32_t since, std::uint32_t level, SamplingLevel& info) {
     const Vec3 q = point(where.face, where.u, where.v);
     // q must lie in no existing sample's neighbourhood ...
-    if (in_some_ball(where)) return false;
+    if (in_some_ball(where, since)) return false;
     // ... and its own neighbourhood must hold no sample: the faces of N_r(q) are those
     // entered below r, first in the list.
     for (const auto& [g, enter] : reach) {
@@ -945,47 +928,23 @@ class ClosePairs {
     std::erase_if(pairs_, [&](const std::pair<std::uint32_t, std::uint32_t>& p) {
       return !(squared_distance(samples[p.first].position, samples[p.second].position) < alpha2);
     });
-    if (!(h_ > 0.0) || 4.0 * alpha < h_) {
-      h_ = 2.0 * alpha;
-      cells_.clear();
-      for (std::uint32_t i = 0; i < begin; ++i) cells_[key(samples[i].position)].push_back(i);
+    if (!(grid_.cell_size() > 0.0) || 4.0 * alpha < grid_.cell_size()) {
+      grid_ = PointGrid(2.0 * alpha);
+      for (std::uint32_t i = 0; i < begin; ++i) grid_.insert(i, samples[i].position);
     }
-    for (std::uint32_t j = begin; j < end; ++j) cells_[key(samples[j].position)].push_back(j);
+    for (std::uint32_t j = begin; j < end; ++j) grid_.insert(j, samples[j].position);
     for (std::uint32_t j = begin; j < end; ++j) {
       const Vec3& pj = samples[j].position;
-      // The cells from that of pj - alpha to that of pj + alpha: one or two per axis.
-      // (A hair wider, against the rounding of pj +- alpha.)
-      const double a = alpha * (1.0 + 1e-6);
-      const auto lo = cell(pj - Vec3{a, a, a});
-      const auto hi = cell(pj + Vec3{a, a, a});
-      for (long x = lo[0]; x <= hi[0]; ++x) {
-        for (long y = lo[1]; y <= hi[1]; ++y) {
-          for (long z = lo[2]; z <= hi[2]; ++z) {
-            const auto it = cells_.find(pack({x, y, z}));
-            if (it == cells_.end()) continue;
-            for (std::uint32_t i : it->second) {
-              if (i < j && squared_distance(samples[i].position, pj) < alpha2) pairs_.emplace_back(i, j);
-            }
-          }
-        }
-      }
+      grid_.for_each_in_box(pj, alpha, [&](std::uint32_t i) {
+        if (i < j && squared_distance(samples[i].position, pj) < alpha2) pairs_.emplace_back(i, j);
+      });
     }
     std::sort(pairs_.begin(), pairs_.end());
     return pairs_;
   }
 
  private:
-  [[nodiscard]] std::array<long, 3> cell(const Vec3& p) const {
-    return {static_cast<long>(std::floor(p.x / h_)), static_cast<long>(std::floor(p.y / h_)),
-            static_cast<long>(std::floor(p.z / h_))};
-  }
-  static std::uint64_t pack(const std::array<long, 3>& c) {
-    const auto u = [](long v) { return static_cast<std::uint64_t>(v) & 0x1fffffULL; };
-    return (u(c[0]) << 42) | (u(c[1]) << 21) | u(c[2]);
-  }
-  [[nodiscard]] std::uint64_t key(const Vec3& p) const { return pack(cell(p)); }
-  double h_ = 0.0;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
+  PointGrid grid_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_;
 };
 
