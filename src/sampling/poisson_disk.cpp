@@ -169,6 +169,7 @@ class LevelSampler {
     std::vector<Refined> refined;
     std::vector<Dart> darts;
     std::vector<std::uint32_t> batch;
+    std::vector<Vec3> batch_points;
     // Darts per flood batch: about 16k faces of speculative flooding, and at least one
     // per thread (a flood wasted on a dart that an earlier one of the batch rejects then
     // costs a thread that would wait anyway). The batches do not change the result.
@@ -262,9 +263,19 @@ class LevelSampler {
         batch.clear();
         const auto batch_first = static_cast<std::uint32_t>(samples_.size());
         std::size_t j = k;
+        batch_points.clear();
         for (; j < darts.size() && batch.size() < flood_batch; ++j) {
           if (!darts[j].rejected && !in_some_ball(darts[j].where, round_first)) {
+            // A dart closer than r to an earlier one of the batch would be rejected if that
+            // one is taken: it starts the next batch instead of flooding for nothing.
+            const SurfacePoint& w = darts[j].where;
+            const Vec3 q = point(w.face, w.u, w.v);
+            if (std::any_of(batch_points.begin(), batch_points.end(),
+                            [&](const Vec3& x) { return squared_distance(x, q) < radius2_; })) {
+              break;
+            }
             batch.push_back(static_cast<std::uint32_t>(j));
+            batch_points.push_back(q);
           }
         }
         flood_batch_of(darts, batch);
