@@ -483,6 +483,8 @@ class LevelSampler {
     std::array<double, max_vertices> clipped_dist2;
     std::array<double, max_vertices> side;
     std::array<std::pair<double, std::uint32_t>, max_vertices> order;
+    std::array<double, max_vertices> norm2;                              // |x_i|^2
+    std::array<std::array<double, max_vertices>, max_vertices> between;  // |x_i - x_j|^2, i < j
   };
 
   // `all_balls` holds at least the balls of the face's list that meet the fragment.
@@ -566,18 +568,30 @@ class LevelSampler {
       if (!(h01 && h12 && h20)) return false;
     }
     std::array<std::pair<double, std::uint32_t>, max_vertices>& order = scratch.order;
+    for (std::size_t bi = 0; bi < n_balls; ++bi) scratch.norm2[bi] = squared_norm(balls[bi]);
     double worst = 0.0;  // largest squared distance from a cell's vertex to its centre
     double worst_enter = 0.0;
     for (std::size_t bi = 0; bi < n_balls; ++bi) {
       const Vec3& xi = balls[bi];
-      // The other centres by distance to xi: the nearest bisectors cut the most, so the
-      // clipped polygon soon lies in ball i (clipping only shrinks it) or vanishes.
+      // The other centres by distance to xi (ties by index): the nearest bisectors cut the
+      // most, so the clipped polygon soon lies in ball i (clipping only shrinks it) or
+      // vanishes. The distances to the earlier centres were found for those (the squared
+      // distance is symmetric, bit for bit); the order by insertion, the lists being short.
       std::size_t n_order = 0;
       for (std::size_t bj = 0; bj < n_balls; ++bj) {
         if (bj == bi) continue;
-        order[n_order++] = {squared_distance(balls[bj], xi), static_cast<std::uint32_t>(bj)};
+        double d2;
+        if (bj < bi) {
+          d2 = scratch.between[bj][bi];
+        } else {
+          d2 = squared_distance(balls[bj], xi);
+          scratch.between[bi][bj] = d2;
+        }
+        const std::pair<double, std::uint32_t> item{d2, static_cast<std::uint32_t>(bj)};
+        std::size_t at = n_order++;
+        for (; at > 0 && item < order[at - 1]; --at) order[at] = order[at - 1];
+        order[at] = item;
       }
-      std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n_order));
       // The polygon, with each vertex's squared distance to xi and signed distance to
       // the current bisector, in two buffers swapped after each cut.
       Vec3* poly = scratch.poly.data();
@@ -599,7 +613,7 @@ class LevelSampler {
         const Vec3& xj = balls[order[oj].second];
         // Keep |x - xi|^2 <= |x - xj|^2, i.e. 2 x.(xj - xi) <= |xj|^2 - |xi|^2.
         const Vec3 normal = (xj - xi) * 2.0;
-        const double offset = squared_norm(xj) - squared_norm(xi);
+        const double offset = scratch.norm2[order[oj].second] - scratch.norm2[bi];
         bool cut = false;
         for (std::size_t k = 0; k < n; ++k) {
           side[k] = dot(poly[k], normal) - offset;
