@@ -101,6 +101,7 @@ class LevelSampler {
         adjacency_(std::move(adjacency)),
         queries_([this] { return NeighborhoodQuery(mesh_, adjacency_); }),
         disks_(mesh.n_faces()),
+        touched_level_(mesh.n_faces(), 0),
         bound_(mesh.n_faces(), kInf) {
     for (const FaceGeometry& g : geometry_) total_area_ += g.area;
   }
@@ -108,6 +109,8 @@ class LevelSampler {
   /// Per face, the registered neighbourhoods with entry radius below the current level's
   /// flood limit, in sample order.
   [[nodiscard]] const std::vector<std::vector<Ball>>& disks() const { return disks_; }
+  /// The faces whose list holds a sample of the last level run, in no particular order.
+  [[nodiscard]] const std::vector<std::uint32_t>& touched() const { return touched_; }
 
   /// Samples level `level` at `radius`; its new samples flood up to `flood_limit` (the
   /// previous level's radius, >= radius).
@@ -121,29 +124,25 @@ class LevelSampler {
     flood_limit_ = flood_limit;
     blocked_cover_ = 0.0;
     Random rng(options_.seed, level);
+    touched_.clear();
     grid_.prepare(pos_, radius);
 
     const std::uint32_t nf = mesh_.n_faces();
     constexpr std::uint32_t chunk = 4096;
     const std::uint32_t n_chunks = (nf + chunk - 1) / chunk;
-    // Forget the neighbourhood pieces no later use needs: only entries below the flood limit
-    // of this level's samples (which the grading of this level reads) stay.
-    tbb::parallel_for(std::uint32_t{0}, n_chunks, [&](std::uint32_t c) {
-      for (std::uint32_t f = c * chunk; f < std::min(nf, (c + 1) * chunk); ++f) {
-        std::erase_if(disks_[f], [&](const Ball& b) { return !(b.enter < flood_limit); });
-      }
-    });
-
-    // The faces not covered by the previous level's balls at this radius, found in parallel
-    // by fixed chunks kept in order. A face whose certified bound on the distance to the
-    // nearest sample is below the radius is covered without a test: the bound only
-    // decreases as samples are added.
+    // First, in the same pass, forget the neighbourhood pieces no later use needs: only
+    // entries below the flood limit of this level's samples (which the grading of this level
+    // reads) stay. Then the faces not covered by the previous level's balls at this radius,
+    // found in parallel by fixed chunks kept in order. A face whose certified bound on the
+    // distance to the nearest sample is below the radius is covered without a test: the
+    // bound only decreases as samples are added.
     std::vector<Fragment> fragments;
     {
       const double skip_below = radius * (1.0 - 1e-9);
       std::vector<std::vector<Fragment>> open(n_chunks);
       tbb::parallel_for(std::uint32_t{0}, n_chunks, [&](std::uint32_t c) {
         for (std::uint32_t f = c * chunk; f < std::min(nf, (c + 1) * chunk); ++f) {
+          std::erase_if(disks_[f], [&](const Ball& b) { return !(b.enter < flood_limit); });
           if (bound_[f] < skip_below) continue;
           Fragment frag{f, 0, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
           double bound = kInf;
@@ -772,7 +771,13 @@ class LevelSampler {
     pos_.push_back(q);
     grid_.insert(id, q);
     samples_in_face_[where.face].push_back(id);
-    for (const auto& [g, enter] : reach) disks_[g].push_back({q, enter, id});
+    for (const auto& [g, enter] : reach) {
+      disks_[g].push_back({q, enter, id});
+      if (touched_level_[g] != level) {
+        touched_level_[g] = level;
+        touched_.push_back(g);
+      }
+    }
     return true;
   }
 
@@ -785,6 +790,8 @@ class LevelSampler {
   std::shared_ptr<const FaceAdjacency> adjacency_;
   tbb::enumerable_thread_specific<NeighborhoodQuery> queries_;
   std::vector<std::vector<Ball>> disks_;
+  std::vector<std::uint32_t> touched_level_;  // per face, the last level that added to its list
+  std::vector<std::uint32_t> touched_;        // the faces it did so for, this level
   std::vector<std::vector<std::pair<std::uint32_t, double>>> floods_;  // of a dart batch
   double total_area_ = 0.0;
   // Per face, an upper bound on the localized distance from its points to the nearest
@@ -901,23 +908,23 @@ std::vector<std::uint32_t> grade_level(const TriangleMesh& mesh, const std::shar
 // the pairs (a, b) of P_w, one of them new, with b in a face g whose list holds a with
 // entry e, and d = max(e, |a - b|) < limit. Only faces whose list holds a new sample (each
 // new sample is in its own face's list, entry 0) can have one. The conflict set is the one
-// grade_level finds by flooding from every sample.
+// grade_level finds by flooding from every sample. `faces` lists those faces, each once.
 std::vector<std::uint32_t> grade_level_from_lists(std::vector<Sample>& samples,
                                                   const std::vector<std::vector<std::uint32_t>>& samples_in_face,
-                                                  const std::vector<std::vector<Ball>>& disks, std::uint32_t begin,
+                                                  const std::vector<std::vector<Ball>>& disks,
+                                                  const std::vector<std::uint32_t>& faces, std::uint32_t begin,
                                                   std::uint32_t end, double limit, std::size_t& ungraded) {
   const auto is_new = [&](std::uint32_t s) { return s >= begin && s < end; };
   const double limit2_margin = limit * limit * (1.0 + 1e-9);
-  const auto nf = static_cast<std::uint32_t>(disks.size());
-  constexpr std::uint32_t chunk = 4096;
-  const std::uint32_t n_chunks = (nf + chunk - 1) / chunk;
+  const auto n_faces = static_cast<std::uint32_t>(faces.size());
+  constexpr std::uint32_t chunk = 1024;
+  const std::uint32_t n_chunks = (n_faces + chunk - 1) / chunk;
   std::vector<std::vector<Conflict>> found(n_chunks);
   tbb::parallel_for(std::uint32_t{0}, n_chunks, [&](std::uint32_t c) {
     std::vector<Conflict>& out = found[c];
-    for (std::uint32_t g = c * chunk; g < std::min(nf, (c + 1) * chunk); ++g) {
+    for (std::uint32_t i = c * chunk; i < std::min(n_faces, (c + 1) * chunk); ++i) {
+      const std::uint32_t g = faces[i];
       const std::vector<Ball>& balls = disks[g];
-      // The lists are in sample order: a new sample, if any, is last.
-      if (balls.empty() || balls.back().id < begin) continue;
       for (const Ball& ball : balls) {
         if (!(ball.enter < limit)) continue;
         const std::uint32_t a = ball.id;
@@ -1099,7 +1106,8 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
       const auto end = static_cast<std::uint32_t>(samples.size());
       const std::vector<std::uint32_t> graded_level =
           w > 1 && limit <= flood_limit
-              ? grade_level_from_lists(samples, samples_in_face, sampler.disks(), begin, end, limit, info.ungraded)
+              ? grade_level_from_lists(samples, samples_in_face, sampler.disks(), sampler.touched(), begin, end,
+                                       limit, info.ungraded)
               : grade_level(mesh, adjacency, samples, samples_in_face, begin, end, limit, w == 1, info.ungraded);
       const double beta = w == 1 ? std::numeric_limits<double>::infinity() : limit;
       for (std::uint32_t s = begin; s < end; ++s) samples[s].beta = beta;
