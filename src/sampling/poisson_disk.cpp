@@ -136,10 +136,15 @@ class LevelSampler {
     // found in parallel by fixed chunks kept in order. A face whose certified bound on the
     // distance to the nearest sample is below the radius is covered without a test: the
     // bound only decreases as samples are added.
-    std::vector<Fragment> fragments;
+    // (The buffers of a level are kept from level to level: large blocks freed and taken
+    // again would be faulted in anew each time.)
+    std::vector<Fragment>& fragments = buffers_.fragments;
+    fragments.clear();
     {
       const double skip_below = radius * (1.0 - 1e-9);
-      std::vector<std::vector<Fragment>> open(n_chunks);
+      std::vector<std::vector<Fragment>>& open = buffers_.open;
+      open.resize(n_chunks);
+      for (auto& part : open) part.clear();
       tbb::parallel_for(std::uint32_t{0}, n_chunks, [&](std::uint32_t c) {
         for (std::uint32_t f = c * chunk; f < std::min(nf, (c + 1) * chunk); ++f) {
           std::erase_if(disks_[f], [&](const Ball& b) { return !(b.enter < flood_limit); });
@@ -162,13 +167,13 @@ class LevelSampler {
     }
 
     const std::size_t before = samples_.size();
-    std::vector<double> cumulative;
-    std::vector<std::uint32_t> guide;
-    std::vector<Fragment> next;
-    std::vector<Refined> refined;
-    std::vector<Dart> darts;
-    std::vector<std::uint32_t> batch;
-    std::vector<Vec3> batch_points;
+    std::vector<double>& cumulative = buffers_.cumulative;
+    std::vector<std::uint32_t>& guide = buffers_.guide;
+    std::vector<Fragment>& next = buffers_.next;
+    std::vector<Refined>& refined = buffers_.refined;
+    std::vector<Dart>& darts = buffers_.darts;
+    std::vector<std::uint32_t>& batch = buffers_.batch;
+    std::vector<Vec3>& batch_points = buffers_.batch_points;
     // Darts per flood batch: about 16k faces of speculative flooding, and at least one
     // per thread (a flood wasted on a dart that an earlier one of the batch rejects then
     // costs a thread that would wait anyway). The batches do not change the result.
@@ -781,7 +786,20 @@ class LevelSampler {
     return true;
   }
 
+  struct Buffers {
+    std::vector<Fragment> fragments;
+    std::vector<std::vector<Fragment>> open;
+    std::vector<double> cumulative;
+    std::vector<std::uint32_t> guide;
+    std::vector<Fragment> next;
+    std::vector<Refined> refined;
+    std::vector<Dart> darts;
+    std::vector<std::uint32_t> batch;
+    std::vector<Vec3> batch_points;
+  };
+
   const TriangleMesh& mesh_;
+  Buffers buffers_;
   std::vector<Sample>& samples_;
   std::vector<std::vector<std::uint32_t>>& samples_in_face_;
   const std::vector<FaceGeometry>& geometry_;
