@@ -304,7 +304,12 @@ class LevelSampler {
         Refined& out = refined[c];
         out.clear();
         NeighborhoodQuery& query = queries_.local();
-        for (std::size_t i = c * frag_chunk; i < std::min(fragments.size(), (c + 1) * frag_chunk); ++i) {
+        const std::size_t end = std::min(fragments.size(), (c + 1) * frag_chunk);
+        for (std::size_t i = c * frag_chunk; i < end; ++i) {
+          // The fragments are in the mesh's face order, scattered over the sampler's arrays:
+          // fetch a later fragment's face data ahead.
+          if (i + 16 < end) __builtin_prefetch(&disks_[fragments[i + 16].face]);
+          if (i + 8 < end) prefetch_face(fragments[i + 8].face);
           refine(fragments[i], query, out);
         }
       });
@@ -446,6 +451,16 @@ class LevelSampler {
         children[i].checked = static_cast<std::uint32_t>(all_balls.size());
         out.kept.push_back(children[i]);
       }
+    }
+  }
+
+  // Starts loading face f's geometry and list of balls (a hint: no effect on the result).
+  void prefetch_face(std::uint32_t f) const {
+    __builtin_prefetch(&geometry_[f]);
+    const std::vector<Ball>& balls = disks_[f];
+    if (!balls.empty()) {
+      __builtin_prefetch(balls.data());
+      __builtin_prefetch(reinterpret_cast<const char*>(balls.data()) + 64);
     }
   }
 
