@@ -146,7 +146,9 @@ class LevelSampler {
       open.resize(n_chunks);
       for (auto& part : open) part.clear();
       tbb::parallel_for(std::uint32_t{0}, n_chunks, [&](std::uint32_t c) {
-        for (std::uint32_t f = c * chunk; f < std::min(nf, (c + 1) * chunk); ++f) {
+        const std::uint32_t end = std::min(nf, (c + 1) * chunk);
+        for (std::uint32_t f = c * chunk; f < end; ++f) {
+          if (f + 4 < end && !disks_[f + 4].empty()) __builtin_prefetch(disks_[f + 4].data());
           std::erase_if(disks_[f], [&](const Ball& b) { return !(b.enter < flood_limit); });
           if (bound_[f] < skip_below) continue;
           Fragment frag{f, 0, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
@@ -240,6 +242,7 @@ class LevelSampler {
       }
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, darts.size(), 1024),
                         [&](const tbb::blocked_range<std::size_t>& range) {
+                          // Placed first, then checked with the face data fetched ahead.
                           for (std::size_t k = range.begin(); k < range.end(); ++k) {
                             Dart& dart = darts[k];
                             auto j = std::min(n_guide - 1, static_cast<std::size_t>(dart.pick / total *
@@ -254,7 +257,11 @@ class LevelSampler {
                                            dart.r2 * (frag.u[2] - frag.u[0]);
                             dart.where.v = frag.v[0] + dart.r1 * (frag.v[1] - frag.v[0]) +
                                            dart.r2 * (frag.v[2] - frag.v[0]);
-                            dart.rejected = in_some_ball(dart.where);
+                          }
+                          for (std::size_t k = range.begin(); k < range.end(); ++k) {
+                            if (k + 16 < range.end()) __builtin_prefetch(&disks_[darts[k + 16].where.face]);
+                            if (k + 8 < range.end()) prefetch_face(darts[k + 8].where.face);
+                            darts[k].rejected = in_some_ball(darts[k].where);
                           }
                         });
       // ... and the others tried in order, in batches whose floods run in parallel ahead
