@@ -11,7 +11,6 @@
 #include <sstream>
 #include <tuple>
 
-#include <unordered_map>
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/blocked_range.h>
@@ -71,66 +70,47 @@ struct FaceGeometry {
 class SampleGrid {
  public:
   void prepare(const std::vector<Vec3>& positions, double radius) {
-    if (h_ > 0.0 && 4.0 * radius >= h_) return;
-    h_ = 2.0 * radius;
-    cells_.clear();
-    for (std::uint32_t i = 0; i < positions.size(); ++i) insert(i, positions[i]);
+    if (grid_.cell_size() > 0.0 && 4.0 * radius >= grid_.cell_size()) return;
+    grid_ = PointGrid(positions, 2.0 * radius);
   }
-  void insert(std::uint32_t id, const Vec3& p) { cells_[pack(cell(p))].push_back(id); }
+  void insert(std::uint32_t id, const Vec3& p) { grid_.insert(id, p); }
   /// True when some sample is closer than r to x (r at most half the cell size).
   [[nodiscard]] bool any_within(const Vec3& x, double r, const std::vector<Vec3>& positions) const {
     const double r2 = r * r;
-    const double a = r * (1.0 + 1e-6);  // a hair wider, against the rounding of x +- r
-    const auto lo = cell(x - Vec3{a, a, a});
-    const auto hi = cell(x + Vec3{a, a, a});
-    for (long i = lo[0]; i <= hi[0]; ++i) {
-      for (long j = lo[1]; j <= hi[1]; ++j) {
-        for (long k = lo[2]; k <= hi[2]; ++k) {
-          const auto it = cells_.find(pack({i, j, k}));
-          if (it == cells_.end()) continue;
-          for (std::uint32_t s : it->second) {
-            if (squared_distance(positions[s], x) < r2) return true;
-          }
-        }
-      }
-    }
-    return false;
+    return grid_.any_in_box(x, r, [&](std::uint32_t s) { return squared_distance(positions[s], x) < r2; });
   }
 
  private:
-  [[nodiscard]] std::array<long, 3> cell(const Vec3& p) const {
-    return {static_cast<long>(std::floor(p.x / h_)), static_cast<long>(std::floor(p.y / h_)),
-            static_cast<long>(std::floor(p.z / h_))};
-  }
-  static std::uint64_t pack(const std::array<long, 3>& c) {
-    const auto u = [](long v) { return static_cast<std::uint64_t>(v) & 0x1fffffULL; };
-    return (u(c[0]) << 42) | (u(c[1]) << 21) | u(c[2]);
-  }
-  double h_ = 0.0;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
+  PointGrid grid_;
 };
 
 class LevelSampler {
  public:
+  // The sampler numbers the faces as `adjacency` does (`order`: its faces in mesh order), and
+  // so do `geometry`, `samples_in_face` and the samples' faces.
   LevelSampler(const TriangleMesh& mesh, std::vector<Sample>& samples,
                std::vector<std::vector<std::uint32_t>>& samples_in_face, const std::vector<FaceGeometry>& geometry,
+               std::shared_ptr<const FaceAdjacency> adjacency, const std::vector<std::uint32_t>& order,
                const SamplingOptions& options)
       : mesh_(mesh),
         samples_(samples),
         samples_in_face_(samples_in_face),
         geometry_(geometry),
+        order_(order),
         options_(options),
-        adjacency_(std::make_shared<const FaceAdjacency>(mesh)),
+        adjacency_(std::move(adjacency)),
         queries_([this] { return NeighborhoodQuery(mesh_, adjacency_); }),
         disks_(mesh.n_faces()),
+        touched_level_(mesh.n_faces(), 0),
         bound_(mesh.n_faces(), kInf) {
     for (const FaceGeometry& g : geometry_) total_area_ += g.area;
   }
 
-  [[nodiscard]] const std::shared_ptr<const FaceAdjacency>& adjacency() const { return adjacency_; }
   /// Per face, the registered neighbourhoods with entry radius below the current level's
   /// flood limit, in sample order.
   [[nodiscard]] const std::vector<std::vector<Ball>>& disks() const { return disks_; }
+  /// The faces whose list holds a sample of the last level run, in no particular order.
+  [[nodiscard]] const std::vector<std::uint32_t>& touched() const { return touched_; }
 
   /// Samples level `level` at `radius`; its new samples flood up to `flood_limit` (the
   /// previous level's radius, >= radius).
@@ -144,29 +124,32 @@ class LevelSampler {
     flood_limit_ = flood_limit;
     blocked_cover_ = 0.0;
     Random rng(options_.seed, level);
+    touched_.clear();
     grid_.prepare(pos_, radius);
 
     const std::uint32_t nf = mesh_.n_faces();
     constexpr std::uint32_t chunk = 4096;
     const std::uint32_t n_chunks = (nf + chunk - 1) / chunk;
-    // Forget the neighbourhood pieces no later use needs: only entries below the flood limit
-    // of this level's samples (which the grading of this level reads) stay.
-    tbb::parallel_for(std::uint32_t{0}, n_chunks, [&](std::uint32_t c) {
-      for (std::uint32_t f = c * chunk; f < std::min(nf, (c + 1) * chunk); ++f) {
-        std::erase_if(disks_[f], [&](const Ball& b) { return !(b.enter < flood_limit); });
-      }
-    });
-
-    // The faces not covered by the previous level's balls at this radius, found in parallel
-    // by fixed chunks kept in order. A face whose certified bound on the distance to the
-    // nearest sample is below the radius is covered without a test: the bound only
-    // decreases as samples are added.
-    std::vector<Fragment> fragments;
+    // First, in the same pass, forget the neighbourhood pieces no later use needs: only
+    // entries below the flood limit of this level's samples (which the grading of this level
+    // reads) stay. Then the faces not covered by the previous level's balls at this radius,
+    // found in parallel by fixed chunks kept in order. A face whose certified bound on the
+    // distance to the nearest sample is below the radius is covered without a test: the
+    // bound only decreases as samples are added.
+    // (The buffers of a level are kept from level to level: large blocks freed and taken
+    // again would be faulted in anew each time.)
+    std::vector<Fragment>& fragments = buffers_.fragments;
+    fragments.clear();
     {
       const double skip_below = radius * (1.0 - 1e-9);
-      std::vector<std::vector<Fragment>> open(n_chunks);
+      std::vector<std::vector<Fragment>>& open = buffers_.open;
+      open.resize(n_chunks);
+      for (auto& part : open) part.clear();
       tbb::parallel_for(std::uint32_t{0}, n_chunks, [&](std::uint32_t c) {
-        for (std::uint32_t f = c * chunk; f < std::min(nf, (c + 1) * chunk); ++f) {
+        const std::uint32_t end = std::min(nf, (c + 1) * chunk);
+        for (std::uint32_t f = c * chunk; f < end; ++f) {
+          if (f + 4 < end && !disks_[f + 4].empty()) __builtin_prefetch(disks_[f + 4].data());
+          std::erase_if(disks_[f], [&](const Ball& b) { return !(b.enter < flood_limit); });
           if (bound_[f] < skip_below) continue;
           Fragment frag{f, 0, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
           double bound = kInf;
@@ -180,14 +163,19 @@ class LevelSampler {
         }
       });
       for (const auto& part : open) fragments.insert(fragments.end(), part.begin(), part.end());
+      // In the mesh's face order, whatever the sampler's numbering.
+      std::sort(fragments.begin(), fragments.end(),
+                [&](const Fragment& x, const Fragment& y) { return order_[x.face] < order_[y.face]; });
     }
 
     const std::size_t before = samples_.size();
-    std::vector<double> cumulative;
-    std::vector<Fragment> next;
-    std::vector<Refined> refined;
-    std::vector<Dart> darts;
-    std::vector<std::uint32_t> batch;
+    std::vector<double>& cumulative = buffers_.cumulative;
+    std::vector<std::uint32_t>& guide = buffers_.guide;
+    std::vector<Fragment>& next = buffers_.next;
+    std::vector<Refined>& refined = buffers_.refined;
+    std::vector<Dart>& darts = buffers_.darts;
+    std::vector<std::uint32_t>& batch = buffers_.batch;
+    std::vector<Vec3>& batch_points = buffers_.batch_points;
     // Darts per flood batch: about 16k faces of speculative flooding, and at least one
     // per thread (a flood wasted on a dart that an earlier one of the batch rejects then
     // costs a thread that would wait anyway). The batches do not change the result.
@@ -238,38 +226,74 @@ class LevelSampler {
       }
       // ... placed, and those landing in a ball registered before the round rejected, in
       // parallel (the balls only grow, so the sequential pass would reject them too), ...
+      // The fragment of a dart is the first whose cumulative area exceeds its pick (as
+      // std::upper_bound finds it), looked up from a guide table: guide[j] is the first
+      // fragment whose cumulative area exceeds the threshold j total / n, a lower bound for
+      // every pick at or above that threshold.
+      const std::size_t n_guide = cumulative.size();
+      const auto threshold = [&](std::size_t j) {
+        return total * static_cast<double>(j) / static_cast<double>(n_guide);
+      };
+      guide.resize(n_guide);
+      for (std::size_t j = 0, i = 0; j < n_guide; ++j) {
+        const double t = threshold(j);
+        while (i < n_guide && !(t < cumulative[i])) ++i;
+        guide[j] = static_cast<std::uint32_t>(i);
+      }
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, darts.size(), 1024),
                         [&](const tbb::blocked_range<std::size_t>& range) {
+                          // Placed first, then checked with the face data fetched ahead.
                           for (std::size_t k = range.begin(); k < range.end(); ++k) {
                             Dart& dart = darts[k];
-                            const std::size_t i = std::min<std::size_t>(
-                                static_cast<std::size_t>(
-                                    std::upper_bound(cumulative.begin(), cumulative.end(), dart.pick) -
-                                    cumulative.begin()),
-                                fragments.size() - 1);
+                            auto j = std::min(n_guide - 1, static_cast<std::size_t>(dart.pick / total *
+                                                                                    static_cast<double>(n_guide)));
+                            while (j > 0 && threshold(j) > dart.pick) --j;
+                            std::size_t i = guide[j];
+                            while (i < n_guide && !(dart.pick < cumulative[i])) ++i;
+                            i = std::min(i, fragments.size() - 1);
                             const Fragment& frag = fragments[i];
                             dart.where.face = frag.face;
                             dart.where.u = frag.u[0] + dart.r1 * (frag.u[1] - frag.u[0]) +
                                            dart.r2 * (frag.u[2] - frag.u[0]);
                             dart.where.v = frag.v[0] + dart.r1 * (frag.v[1] - frag.v[0]) +
                                            dart.r2 * (frag.v[2] - frag.v[0]);
-                            dart.rejected = in_some_ball(dart.where);
+                          }
+                          for (std::size_t k = range.begin(); k < range.end(); ++k) {
+                            if (k + 16 < range.end()) __builtin_prefetch(&disks_[darts[k + 16].where.face]);
+                            if (k + 8 < range.end()) prefetch_face(darts[k + 8].where.face);
+                            darts[k].rejected = in_some_ball(darts[k].where);
                           }
                         });
       // ... and the others tried in order, in batches whose floods run in parallel ahead
       // (a flood depends on the mesh only). A batch takes the next darts that are in no
       // ball now; its size keeps the speculative flood work small when the floods are large.
+      // (A dart not rejected before the round can only be in the balls of the round's
+      // samples, and one taken into a batch only in those of the samples added since.)
+      const auto round_first = static_cast<std::uint32_t>(samples_.size());
       for (std::size_t k = 0; k < darts.size();) {
         batch.clear();
+        const auto batch_first = static_cast<std::uint32_t>(samples_.size());
         std::size_t j = k;
+        batch_points.clear();
         for (; j < darts.size() && batch.size() < flood_batch; ++j) {
-          if (!darts[j].rejected && !in_some_ball(darts[j].where)) batch.push_back(static_cast<std::uint32_t>(j));
+          if (!darts[j].rejected && !in_some_ball(darts[j].where, round_first)) {
+            // A dart closer than r to an earlier one of the batch would be rejected if that
+            // one is taken: it starts the next batch instead of flooding for nothing.
+            const SurfacePoint& w = darts[j].where;
+            const Vec3 q = point(w.face, w.u, w.v);
+            if (std::any_of(batch_points.begin(), batch_points.end(),
+                            [&](const Vec3& x) { return squared_distance(x, q) < radius2_; })) {
+              break;
+            }
+            batch.push_back(static_cast<std::uint32_t>(j));
+            batch_points.push_back(q);
+          }
         }
         flood_batch_of(darts, batch);
         for (std::size_t b = 0; k < j; ++k) {
           ++info.darts;
           if (b < batch.size() && batch[b] == k) {
-            if (!try_insert(darts[k].where, floods_[b], level, info)) ++info.rejected_darts;
+            if (!try_insert(darts[k].where, floods_[b], batch_first, level, info)) ++info.rejected_darts;
             ++b;
           } else {
             ++info.rejected_darts;
@@ -287,7 +311,12 @@ class LevelSampler {
         Refined& out = refined[c];
         out.clear();
         NeighborhoodQuery& query = queries_.local();
-        for (std::size_t i = c * frag_chunk; i < std::min(fragments.size(), (c + 1) * frag_chunk); ++i) {
+        const std::size_t end = std::min(fragments.size(), (c + 1) * frag_chunk);
+        for (std::size_t i = c * frag_chunk; i < end; ++i) {
+          // The fragments are in the mesh's face order, scattered over the sampler's arrays:
+          // fetch a later fragment's face data ahead.
+          if (i + 16 < end) __builtin_prefetch(&disks_[fragments[i + 16].face]);
+          if (i + 8 < end) prefetch_face(fragments[i + 8].face);
           refine(fragments[i], query, out);
         }
       });
@@ -342,7 +371,8 @@ class LevelSampler {
   // What the refinement of one chunk of fragments produced.
   struct Refined {
     std::vector<Fragment> kept;
-    std::vector<Ball> near;  // scratch: the balls meeting the fragment being refined
+    std::vector<Ball> near;            // scratch: the balls meeting the fragment being refined
+    std::vector<std::uint8_t> masks;  // scratch: which of its corners and midpoints each holds
     std::size_t blocked = 0;
     std::size_t unresolved = 0;
     std::size_t asymmetric = 0;
@@ -375,7 +405,32 @@ class LevelSampler {
       }
     }
     const std::span<const Ball> near(out.near);
-    if (frag.checked != all_balls.size() && covered(frag, near)) return;
+    // The fragment's corners and edge midpoints (its children's corners), and which of them
+    // each ball holds: the first stage of covered() for the fragment and its four children.
+    const double mu[3] = {0.5 * (frag.u[0] + frag.u[1]), 0.5 * (frag.u[1] + frag.u[2]),
+                          0.5 * (frag.u[2] + frag.u[0])};
+    const double mv[3] = {0.5 * (frag.v[0] + frag.v[1]), 0.5 * (frag.v[1] + frag.v[2]),
+                          0.5 * (frag.v[2] + frag.v[0])};
+    const std::array<Vec3, 6> pts = {point(frag.face, frag.u[0], frag.v[0]), point(frag.face, frag.u[1], frag.v[1]),
+                                     point(frag.face, frag.u[2], frag.v[2]), point(frag.face, mu[0], mv[0]),
+                                     point(frag.face, mu[1], mv[1]),         point(frag.face, mu[2], mv[2])};
+    out.masks.clear();
+    for (const Ball& ball : near) {
+      unsigned mask = 0;
+      for (unsigned k = 0; k < 6; ++k) mask |= squared_distance(ball.p, pts[k]) < radius2_ ? 1U << k : 0U;
+      out.masks.push_back(static_cast<std::uint8_t>(mask));
+    }
+    // covered() of the sub-triangle with corners pts[a], pts[b], pts[c].
+    const auto covered_by = [&](unsigned a, unsigned b, unsigned c) {
+      const unsigned bits = (1U << a) | (1U << b) | (1U << c);
+      unsigned held = 0;
+      for (const std::uint8_t m : out.masks) {
+        if ((m & bits) == bits) return true;
+        held |= m;
+      }
+      return (held & bits) == bits && covered_clipped(pts[a], pts[b], pts[c], near, nullptr);
+    };
+    if (frag.checked != all_balls.size() && covered_by(0, 1, 2)) return;
     if (static_cast<int>(frag.depth) >= options_.max_fragment_depth) {
       if (blocked(frag, near, true, query, out.cover)) {
         ++out.blocked;
@@ -389,10 +444,6 @@ class LevelSampler {
       ++out.asymmetric;
       return;
     }
-    const double mu[3] = {0.5 * (frag.u[0] + frag.u[1]), 0.5 * (frag.u[1] + frag.u[2]),
-                          0.5 * (frag.u[2] + frag.u[0])};
-    const double mv[3] = {0.5 * (frag.v[0] + frag.v[1]), 0.5 * (frag.v[1] + frag.v[2]),
-                          0.5 * (frag.v[2] + frag.v[0])};
     const std::uint32_t d = frag.depth + 1;
     Fragment children[4] = {
         {frag.face, d, {frag.u[0], mu[0], mu[2]}, {frag.v[0], mv[0], mv[2]}},
@@ -400,15 +451,27 @@ class LevelSampler {
         {frag.face, d, {mu[2], mu[1], frag.u[2]}, {mv[2], mv[1], frag.v[2]}},
         {frag.face, d, {mu[0], mu[1], mu[2]}, {mv[0], mv[1], mv[2]}},
     };
-    for (Fragment& c : children) {
-      if (!covered(c, near)) {
-        c.checked = static_cast<std::uint32_t>(all_balls.size());
-        out.kept.push_back(c);
+    // The children's corners in pts, in their corner order.
+    constexpr std::array<std::array<unsigned, 3>, 4> corners = {{{0, 3, 5}, {3, 1, 4}, {5, 4, 2}, {3, 4, 5}}};
+    for (std::size_t i = 0; i < 4; ++i) {
+      if (!covered_by(corners[i][0], corners[i][1], corners[i][2])) {
+        children[i].checked = static_cast<std::uint32_t>(all_balls.size());
+        out.kept.push_back(children[i]);
       }
     }
   }
 
-  Vec3 point(std::uint32_t face, double u, double v) const {
+  // Starts loading face f's geometry and list of balls (a hint: no effect on the result).
+  void prefetch_face(std::uint32_t f) const {
+    __builtin_prefetch(&geometry_[f]);
+    const std::vector<Ball>& balls = disks_[f];
+    if (!balls.empty()) {
+      __builtin_prefetch(balls.data());
+      __builtin_prefetch(reinterpret_cast<const char*>(balls.data()) + 64);
+    }
+  }
+
+  [[gnu::always_inline]] Vec3 point(std::uint32_t face, double u, double v) const {
     const FaceGeometry& g = geometry_[face];
     return g.a + g.ab * u + g.ac * v;
   }
@@ -446,6 +509,8 @@ class LevelSampler {
     std::array<double, max_vertices> clipped_dist2;
     std::array<double, max_vertices> side;
     std::array<std::pair<double, std::uint32_t>, max_vertices> order;
+    std::array<double, max_vertices> norm2;                              // |x_i|^2
+    std::array<std::array<double, max_vertices>, max_vertices> between;  // |x_i - x_j|^2, i < j
   };
 
   // `all_balls` holds at least the balls of the face's list that meet the fragment.
@@ -481,6 +546,13 @@ class LevelSampler {
     }
     // A corner in no ball is an uncovered point (this also settles fewer than two balls).
     if (!(held0 && held1 && held2)) return false;
+    return covered_clipped(c0, c1, c2, all_balls, bound);
+  }
+
+  // The rest of covered() for a fragment with corners c0, c1, c2, each in some ball, none of
+  // the balls holding all three.
+  bool covered_clipped(const Vec3& c0, const Vec3& c1, const Vec3& c2, std::span<const Ball> all_balls,
+                       double* bound) const {
     // Only the balls meeting the fragment matter: dropping a ball that holds no point of
     // the fragment leaves the union over the fragment unchanged. A ball whose centre is at
     // least r + R from the centroid (R: the fragment's circumradius about it) holds none.
@@ -522,18 +594,30 @@ class LevelSampler {
       if (!(h01 && h12 && h20)) return false;
     }
     std::array<std::pair<double, std::uint32_t>, max_vertices>& order = scratch.order;
+    for (std::size_t bi = 0; bi < n_balls; ++bi) scratch.norm2[bi] = squared_norm(balls[bi]);
     double worst = 0.0;  // largest squared distance from a cell's vertex to its centre
     double worst_enter = 0.0;
     for (std::size_t bi = 0; bi < n_balls; ++bi) {
       const Vec3& xi = balls[bi];
-      // The other centres by distance to xi: the nearest bisectors cut the most, so the
-      // clipped polygon soon lies in ball i (clipping only shrinks it) or vanishes.
+      // The other centres by distance to xi (ties by index): the nearest bisectors cut the
+      // most, so the clipped polygon soon lies in ball i (clipping only shrinks it) or
+      // vanishes. The distances to the earlier centres were found for those (the squared
+      // distance is symmetric, bit for bit); the order by insertion, the lists being short.
       std::size_t n_order = 0;
       for (std::size_t bj = 0; bj < n_balls; ++bj) {
         if (bj == bi) continue;
-        order[n_order++] = {squared_distance(balls[bj], xi), static_cast<std::uint32_t>(bj)};
+        double d2;
+        if (bj < bi) {
+          d2 = scratch.between[bj][bi];
+        } else {
+          d2 = squared_distance(balls[bj], xi);
+          scratch.between[bi][bj] = d2;
+        }
+        const std::pair<double, std::uint32_t> item{d2, static_cast<std::uint32_t>(bj)};
+        std::size_t at = n_order++;
+        for (; at > 0 && item < order[at - 1]; --at) order[at] = order[at - 1];
+        order[at] = item;
       }
-      std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n_order));
       // The polygon, with each vertex's squared distance to xi and signed distance to
       // the current bisector, in two buffers swapped after each cut.
       Vec3* poly = scratch.poly.data();
@@ -555,7 +639,7 @@ class LevelSampler {
         const Vec3& xj = balls[order[oj].second];
         // Keep |x - xi|^2 <= |x - xj|^2, i.e. 2 x.(xj - xi) <= |xj|^2 - |xi|^2.
         const Vec3 normal = (xj - xi) * 2.0;
-        const double offset = squared_norm(xj) - squared_norm(xi);
+        const double offset = scratch.norm2[order[oj].second] - scratch.norm2[bi];
         bool cut = false;
         for (std::size_t k = 0; k < n; ++k) {
           side[k] = dot(poly[k], normal) - offset;
@@ -674,22 +758,25 @@ class LevelSampler {
     return true;
   }
 
-  // True when the point lies in a registered neighbourhood N_r.
-  bool in_some_ball(const SurfacePoint& where) const {
+  // True when the point lies in a registered neighbourhood N_r, of a sample `since` or later
+  // (the lists are in sample order, so those are at their ends).
+  bool in_some_ball(const SurfacePoint& where, std::uint32_t since = 0) const {
     const Vec3 q = point(where.face, where.u, where.v);
-    for (const Ball& ball : disks_[where.face]) {
-      if (ball.enter < radius_ && squared_distance(ball.p, q) < radius2_) return true;
+    const std::vector<Ball>& balls = disks_[where.face];
+    for (auto it = balls.rbegin(); it != balls.rend() && it->id >= since; ++it) {
+      if (it->enter < radius_ && squared_distance(it->p, q) < radius2_) return true;
     }
     return false;
   }
 
   // `reach`: the entry radii of the point's neighbourhood up to the flood limit (for the
   // later levels and the grading), as entry_radii gives them.
+  // `since`: the point lies in no neighbourhood of the samples before it.
   bool try_insert(const SurfacePoint& where, std::span<const std::pair<std::uint32_t, double>> reach,
-                  std::uint32_t level, SamplingLevel& info) {
+                  std::uint32_t since, std::uint32_t level, SamplingLevel& info) {
     const Vec3 q = point(where.face, where.u, where.v);
     // q must lie in no existing sample's neighbourhood ...
-    if (in_some_ball(where)) return false;
+    if (in_some_ball(where, since)) return false;
     // ... and its own neighbourhood must hold no sample: the faces of N_r(q) are those
     // entered below r, first in the list.
     for (const auto& [g, enter] : reach) {
@@ -711,18 +798,40 @@ class LevelSampler {
     pos_.push_back(q);
     grid_.insert(id, q);
     samples_in_face_[where.face].push_back(id);
-    for (const auto& [g, enter] : reach) disks_[g].push_back({q, enter, id});
+    for (const auto& [g, enter] : reach) {
+      disks_[g].push_back({q, enter, id});
+      if (touched_level_[g] != level) {
+        touched_level_[g] = level;
+        touched_.push_back(g);
+      }
+    }
     return true;
   }
 
+  struct Buffers {
+    std::vector<Fragment> fragments;
+    std::vector<std::vector<Fragment>> open;
+    std::vector<double> cumulative;
+    std::vector<std::uint32_t> guide;
+    std::vector<Fragment> next;
+    std::vector<Refined> refined;
+    std::vector<Dart> darts;
+    std::vector<std::uint32_t> batch;
+    std::vector<Vec3> batch_points;
+  };
+
   const TriangleMesh& mesh_;
+  Buffers buffers_;
   std::vector<Sample>& samples_;
   std::vector<std::vector<std::uint32_t>>& samples_in_face_;
   const std::vector<FaceGeometry>& geometry_;
+  const std::vector<std::uint32_t>& order_;
   const SamplingOptions& options_;
   std::shared_ptr<const FaceAdjacency> adjacency_;
   tbb::enumerable_thread_specific<NeighborhoodQuery> queries_;
   std::vector<std::vector<Ball>> disks_;
+  std::vector<std::uint32_t> touched_level_;  // per face, the last level that added to its list
+  std::vector<std::uint32_t> touched_;        // the faces it did so for, this level
   std::vector<std::vector<std::pair<std::uint32_t, double>>> floods_;  // of a dart batch
   double total_area_ = 0.0;
   // Per face, an upper bound on the localized distance from its points to the nearest
@@ -839,23 +948,23 @@ std::vector<std::uint32_t> grade_level(const TriangleMesh& mesh, const std::shar
 // the pairs (a, b) of P_w, one of them new, with b in a face g whose list holds a with
 // entry e, and d = max(e, |a - b|) < limit. Only faces whose list holds a new sample (each
 // new sample is in its own face's list, entry 0) can have one. The conflict set is the one
-// grade_level finds by flooding from every sample.
+// grade_level finds by flooding from every sample. `faces` lists those faces, each once.
 std::vector<std::uint32_t> grade_level_from_lists(std::vector<Sample>& samples,
                                                   const std::vector<std::vector<std::uint32_t>>& samples_in_face,
-                                                  const std::vector<std::vector<Ball>>& disks, std::uint32_t begin,
+                                                  const std::vector<std::vector<Ball>>& disks,
+                                                  const std::vector<std::uint32_t>& faces, std::uint32_t begin,
                                                   std::uint32_t end, double limit, std::size_t& ungraded) {
   const auto is_new = [&](std::uint32_t s) { return s >= begin && s < end; };
   const double limit2_margin = limit * limit * (1.0 + 1e-9);
-  const auto nf = static_cast<std::uint32_t>(disks.size());
-  constexpr std::uint32_t chunk = 4096;
-  const std::uint32_t n_chunks = (nf + chunk - 1) / chunk;
+  const auto n_faces = static_cast<std::uint32_t>(faces.size());
+  constexpr std::uint32_t chunk = 1024;
+  const std::uint32_t n_chunks = (n_faces + chunk - 1) / chunk;
   std::vector<std::vector<Conflict>> found(n_chunks);
   tbb::parallel_for(std::uint32_t{0}, n_chunks, [&](std::uint32_t c) {
     std::vector<Conflict>& out = found[c];
-    for (std::uint32_t g = c * chunk; g < std::min(nf, (c + 1) * chunk); ++g) {
+    for (std::uint32_t i = c * chunk; i < std::min(n_faces, (c + 1) * chunk); ++i) {
+      const std::uint32_t g = faces[i];
       const std::vector<Ball>& balls = disks[g];
-      // The lists are in sample order: a new sample, if any, is last.
-      if (balls.empty() || balls.back().id < begin) continue;
       for (const Ball& ball : balls) {
         if (!(ball.enter < limit)) continue;
         const std::uint32_t a = ball.id;
@@ -891,47 +1000,23 @@ class ClosePairs {
     std::erase_if(pairs_, [&](const std::pair<std::uint32_t, std::uint32_t>& p) {
       return !(squared_distance(samples[p.first].position, samples[p.second].position) < alpha2);
     });
-    if (!(h_ > 0.0) || 4.0 * alpha < h_) {
-      h_ = 2.0 * alpha;
-      cells_.clear();
-      for (std::uint32_t i = 0; i < begin; ++i) cells_[key(samples[i].position)].push_back(i);
+    if (!(grid_.cell_size() > 0.0) || 4.0 * alpha < grid_.cell_size()) {
+      grid_ = PointGrid(2.0 * alpha);
+      for (std::uint32_t i = 0; i < begin; ++i) grid_.insert(i, samples[i].position);
     }
-    for (std::uint32_t j = begin; j < end; ++j) cells_[key(samples[j].position)].push_back(j);
+    for (std::uint32_t j = begin; j < end; ++j) grid_.insert(j, samples[j].position);
     for (std::uint32_t j = begin; j < end; ++j) {
       const Vec3& pj = samples[j].position;
-      // The cells from that of pj - alpha to that of pj + alpha: one or two per axis.
-      // (A hair wider, against the rounding of pj +- alpha.)
-      const double a = alpha * (1.0 + 1e-6);
-      const auto lo = cell(pj - Vec3{a, a, a});
-      const auto hi = cell(pj + Vec3{a, a, a});
-      for (long x = lo[0]; x <= hi[0]; ++x) {
-        for (long y = lo[1]; y <= hi[1]; ++y) {
-          for (long z = lo[2]; z <= hi[2]; ++z) {
-            const auto it = cells_.find(pack({x, y, z}));
-            if (it == cells_.end()) continue;
-            for (std::uint32_t i : it->second) {
-              if (i < j && squared_distance(samples[i].position, pj) < alpha2) pairs_.emplace_back(i, j);
-            }
-          }
-        }
-      }
+      grid_.for_each_in_box(pj, alpha, [&](std::uint32_t i) {
+        if (i < j && squared_distance(samples[i].position, pj) < alpha2) pairs_.emplace_back(i, j);
+      });
     }
     std::sort(pairs_.begin(), pairs_.end());
     return pairs_;
   }
 
  private:
-  [[nodiscard]] std::array<long, 3> cell(const Vec3& p) const {
-    return {static_cast<long>(std::floor(p.x / h_)), static_cast<long>(std::floor(p.y / h_)),
-            static_cast<long>(std::floor(p.z / h_))};
-  }
-  static std::uint64_t pack(const std::array<long, 3>& c) {
-    const auto u = [](long v) { return static_cast<std::uint64_t>(v) & 0x1fffffULL; };
-    return (u(c[0]) << 42) | (u(c[1]) << 21) | u(c[2]);
-  }
-  [[nodiscard]] std::uint64_t key(const Vec3& p) const { return pack(cell(p)); }
-  double h_ = 0.0;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
+  PointGrid grid_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_;
 };
 
@@ -958,16 +1043,24 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
   result.ratio = options.ratio;
   const auto t_start = Clock::now();
 
+  // The sampler numbers the faces along a space-filling curve (face order[i] is its face i),
+  // so that the floods and the per-face lists of nearby faces share the cache; the samples
+  // get the mesh's face numbers back at the end.
+  const std::vector<std::uint32_t> order = spatial_face_order(mesh);
   std::vector<FaceGeometry> geometry(mesh.n_faces());
   double area = 0.0;
   for (Face f : mesh.faces()) {
     const auto v = mesh.vertices(f);
-    FaceGeometry& g = geometry[f.idx];
+    const Vec3 a = mesh.position(v[0]);
+    area += 0.5 * norm(cross(mesh.position(v[1]) - a, mesh.position(v[2]) - a));
+  }
+  for (std::uint32_t i = 0; i < mesh.n_faces(); ++i) {
+    const auto v = mesh.vertices(Face(order[i]));
+    FaceGeometry& g = geometry[i];
     g.a = mesh.position(v[0]);
     g.ab = mesh.position(v[1]) - g.a;
     g.ac = mesh.position(v[2]) - g.a;
     g.area = 0.5 * norm(cross(g.ab, g.ac));
-    area += g.area;
   }
 
   double finest = options.finest_radius;
@@ -1016,8 +1109,8 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
   {
     const auto t0 = Clock::now();
     double grading = 0.0;
-    LevelSampler sampler(mesh, samples, samples_in_face, geometry, options);
-    const std::shared_ptr<const FaceAdjacency>& adjacency = sampler.adjacency();
+    const auto adjacency = std::make_shared<const FaceAdjacency>(mesh, order);
+    LevelSampler sampler(mesh, samples, samples_in_face, geometry, adjacency, order, options);
     ClosePairs close_pairs;
     const auto radius_of = [&](std::uint32_t w) {
       return finest * std::pow(options.ratio, -static_cast<double>(n_levels - w));
@@ -1035,7 +1128,7 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
         if (!candidates.empty()) {
           std::vector<SurfacePoint> where;
           where.reserve(samples.size());
-          for (const Sample& smp : samples) where.push_back(smp.where);
+          for (const Sample& smp : samples) where.push_back({order[smp.where.face], smp.where.u, smp.where.v});
           const MisplacedPairs mp = count_misplaced_pairs(mesh, where, candidates, info.covering_radius);
           info.close_pairs = mp.candidates;
           info.misplaced_pairs = mp.misplaced;
@@ -1051,13 +1144,14 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
       // prefix they end is conflict-free at that radius) and beta = +inf.
       const double limit = w == 1 ? 4.0 * info.covering_radius : result.levels[w - 2].covering_radius;
       const auto end = static_cast<std::uint32_t>(samples.size());
-      const std::vector<std::uint32_t> order =
+      const std::vector<std::uint32_t> graded_level =
           w > 1 && limit <= flood_limit
-              ? grade_level_from_lists(samples, samples_in_face, sampler.disks(), begin, end, limit, info.ungraded)
+              ? grade_level_from_lists(samples, samples_in_face, sampler.disks(), sampler.touched(), begin, end,
+                                       limit, info.ungraded)
               : grade_level(mesh, adjacency, samples, samples_in_face, begin, end, limit, w == 1, info.ungraded);
       const double beta = w == 1 ? std::numeric_limits<double>::infinity() : limit;
       for (std::uint32_t s = begin; s < end; ++s) samples[s].beta = beta;
-      graded.insert(graded.end(), order.begin(), order.end());
+      graded.insert(graded.end(), graded_level.begin(), graded_level.end());
       grading += seconds_since(tg);
     }
     result.seconds_grading = grading;
@@ -1066,7 +1160,10 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
   {
     const auto t0 = Clock::now();
     result.samples.reserve(samples.size());
-    for (std::uint32_t s : graded) result.samples.push_back(samples[s]);
+    for (std::uint32_t s : graded) {
+      result.samples.push_back(samples[s]);
+      result.samples.back().where.face = order[samples[s].where.face];
+    }
     result.seconds_grading += seconds_since(t0);
   }
   (void)t_start;
