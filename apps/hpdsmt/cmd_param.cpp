@@ -36,6 +36,7 @@ struct ParamArgs {
   std::string angles = "geometric";
   std::string initial = "closest-point";
   int untangle_passes = 10;
+  std::string keep = "on";
   std::optional<int> remesh;
   bool json = false;
 };
@@ -109,6 +110,8 @@ int run_param(const ParamArgs& args) {
   options.angles = args.angles == "uniform" ? StarAngles::uniform : StarAngles::geometric;
   options.initial = args.initial == "normal-line" ? InitialLocation::normal_line : InitialLocation::closest_point;
   options.untangle_passes = args.untangle_passes;
+  options.keep_folding_vertices = args.keep == "on";
+  const std::size_t requested_triangles = front_triangles(graph, applied).size();
   const Parametrization p = parametrize(graph, input, applied, options);
   if (p.stats.unmapped_vertices > 0) {
     throw InvalidArgument(std::to_string(p.stats.unmapped_vertices) + " input vertices could not be located on T_0");
@@ -158,8 +161,10 @@ int run_param(const ParamArgs& args) {
     j["output_prefix"] = prefix;
     j["front"] = front_json;
     j["options"] = {{"h", args.h}, {"angles", args.angles}, {"initial", args.initial},
-                    {"untangle_passes", args.untangle_passes}};
-    j["base"] = {{"vertices", p.base.mesh.points.size()}, {"triangles", p.base.mesh.triangles.size()}};
+                    {"untangle_passes", args.untangle_passes}, {"keep_vertices", args.keep}};
+    j["base"] = {{"vertices", p.base.mesh.points.size()},
+                 {"triangles", p.base.mesh.triangles.size()},
+                 {"requested_front_triangles", requested_triangles}};
     j["input_vertices"] = input.n_vertices();
     j["removals"] = s.nodes_applied;
     j["failure_cases"] = {{"unit_disk_flattenings", s.unit_disk_flattenings},
@@ -171,7 +176,15 @@ int run_param(const ParamArgs& args) {
                              {"back_facing", s.initial_back_facing},
                              {"back_facing_fixed", s.initial_back_facing_fixed},
                              {"normal_line", s.initial_normal_line}};
-    j["untangle"] = {{"folded_before", s.folded_before_untangle}, {"moves", s.untangle_moves}};
+    j["root"] = {{"folded", s.folded_at_root}, {"no_chart", s.no_chart_at_root}};
+    j["remedies"] = {{"folding_removals", s.folding_removals},
+                     {"local_fixes", s.local_fixes},
+                     {"reflattenings", s.reflattenings},
+                     {"kept_vertices", s.kept_vertices},
+                     {"kept_above", s.kept_above},
+                     {"kept_nodes", s.kept_vertices + s.kept_above},
+                     {"untangle_moves", s.untangle_moves},
+                     {"bad_before_final_fix", s.folded_before_final_fix}};
     j["bijectivity"] = {{"bijective", b.bijective()},     {"triangles", b.triangles},
                         {"inside_one_face", b.inside_one_face}, {"straddling", b.straddling},
                         {"folded", b.folded},             {"degenerate", b.degenerate},
@@ -196,6 +209,9 @@ int run_param(const ParamArgs& args) {
               p.base.mesh.triangles.size(), p.base.mesh.points.size(), s.nodes_applied, input.n_vertices());
   std::printf("failure cases: %zu unit-disk flattenings, %zu flipped-star flattenings, %zu points outside\n",
               s.unit_disk_flattenings, s.flipped_star_flattenings, s.points_outside);
+  std::printf("folding removals: %zu (local fix %zu, re-flattened %zu, vertex kept %zu); %zu nodes above kept "
+              "vertices; front of %zu triangles requested\n",
+              s.folding_removals, s.local_fixes, s.reflattenings, s.kept_vertices, s.kept_above, requested_triangles);
   std::printf("bijective: %s (%zu folded, %zu degenerate, %zu without chart of %zu; coverage %.4f)\n",
               b.bijective() ? "yes" : "no", b.folded, b.degenerate, b.no_common_vertex, b.triangles, b.coverage);
   std::printf("distortion (AIP): area %.4f, angle %.4f over %.1f%% of the area\n", d.area_distortion,
@@ -233,6 +249,10 @@ Runner add_param_command(CLI::App& app) {
   sub->add_option("--untangle-passes", args->untangle_passes, "Passes of the local fix of folded triangles (0: off)")
       ->default_val(10)
       ->check(CLI::Range(0, 1000));
+  sub->add_option("--keep-vertices", args->keep,
+                  "Leave removals that fold input triangles (and the nodes above them) out of the front")
+      ->default_val("on")
+      ->check(CLI::IsMember({"on", "off"}));
   sub->add_option("--remesh", args->remesh, "Also write PREFIX.remesh.off: each base triangle split K times per edge")
       ->check(CLI::Range(1, 256));
   sub->add_flag("--json", args->json, "Print a JSON report on stdout");

@@ -60,10 +60,42 @@ inline Vec2 at(const std::array<Vec2, 3>& corners, const std::array<double, 3>& 
   return corners[0] * b[0] + corners[1] * b[1] + corners[2] * b[2];
 }
 
-/// For every base vertex w, its star laid out in the plane by the polar map with h = 1 (the
-/// 3D distances to w kept, the angles scaled to sum 2 pi), or as a regular polygon on the unit
-/// circle when a scaled angle would reach pi. Each star face keeps its corners in the base
-/// mesh's vertex order, so a base location maps into the chart linearly.
+/// A star face of a chart: the face and its corners in the chart, in the face's vertex order.
+struct StarFace {
+  std::uint32_t face;
+  std::array<Vec2, 3> corners;
+};
+
+/// The polar layout of a star around `center` (the chart of a base vertex and of a vertex of
+/// the front during the replay): the ring vertices, counter-clockwise, keep their 3D distance
+/// to the center (h = 1) and their angles, scaled to sum 2 pi; when a scaled angle would reach
+/// pi (or the angles are degenerate) the ring is a regular polygon on the unit circle instead.
+/// Every triangle (center, ring[k], ring[k + 1]) is then positive in the layout.
+inline std::vector<Vec2> polar_layout(const Vec3& center, std::span<const Vec3> ring) {
+  const std::size_t n = ring.size();
+  std::vector<double> theta(n);
+  double total = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3 a = ring[k] - center;
+    const Vec3 b = ring[(k + 1) % n] - center;
+    theta[k] = std::atan2(norm(cross(a, b)), dot(a, b));
+    total += theta[k];
+  }
+  bool regular = !(total > 0.0);
+  for (double t : theta) regular = regular || !(t * 2.0 * std::numbers::pi / total < std::numbers::pi * 0.999);
+  std::vector<Vec2> out(n);
+  double psi = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double r = regular ? 1.0 : distance(ring[k], center);
+    out[k] = {r * std::cos(psi), r * std::sin(psi)};
+    psi += regular ? 2.0 * std::numbers::pi / static_cast<double>(n) : theta[k] * 2.0 * std::numbers::pi / total;
+  }
+  return out;
+}
+
+/// For every base vertex w, its star laid out in the plane by polar_layout. Each star face
+/// keeps its corners in the base mesh's vertex order, so a base location maps into the chart
+/// linearly.
 class BaseCharts {
  public:
   explicit BaseCharts(const TriangleSoup& base) : soup_(&base), mesh_(TriangleMesh::from_soup(base)) {
@@ -76,27 +108,13 @@ class BaseCharts {
       if (!same) throw InvalidArgument("base charts: the halfedge mesh renumbered the base faces");
     }
     star_first_.push_back(0);
+    std::vector<Vec3> ring_position;
     for (Vertex w : mesh_.vertices()) {
       std::vector<Halfedge> out = mesh_.outgoing_halfedges(w);
       const std::size_t n = out.size();
-      const Vec3& c = mesh_.position(w);
-      std::vector<double> theta(n);
-      double total = 0.0;
-      for (std::size_t k = 0; k < n; ++k) {
-        const Vec3 a = mesh_.position(mesh_.to_vertex(out[k])) - c;
-        const Vec3 b = mesh_.position(mesh_.to_vertex(out[(k + 1) % n])) - c;
-        theta[k] = std::atan2(norm(cross(a, b)), dot(a, b));
-        total += theta[k];
-      }
-      bool regular = !(total > 0.0);
-      for (double t : theta) regular = regular || !(t * 2.0 * std::numbers::pi / total < std::numbers::pi * 0.999);
-      std::vector<Vec2> ring(n);
-      double psi = 0.0;
-      for (std::size_t k = 0; k < n; ++k) {
-        const double r = regular ? 1.0 : distance(mesh_.position(mesh_.to_vertex(out[k])), c);
-        ring[k] = {r * std::cos(psi), r * std::sin(psi)};
-        psi += regular ? 2.0 * std::numbers::pi / static_cast<double>(n) : theta[k] * 2.0 * std::numbers::pi / total;
-      }
+      ring_position.clear();
+      for (std::size_t k = 0; k < n; ++k) ring_position.push_back(mesh_.position(mesh_.to_vertex(out[k])));
+      const std::vector<Vec2> ring = polar_layout(mesh_.position(w), ring_position);
       for (std::size_t k = 0; k < n; ++k) {
         const Face f = mesh_.face(out[k]);
         const Triangle& t = base.triangles[f.idx];
@@ -119,10 +137,7 @@ class BaseCharts {
   [[nodiscard]] const TriangleMesh& mesh() const { return mesh_; }
   [[nodiscard]] const TriangleSoup& soup() const { return *soup_; }
 
-  struct StarFace {
-    std::uint32_t face;
-    std::array<Vec2, 3> corners;
-  };
+  using StarFace = param_detail::StarFace;
   [[nodiscard]] std::span<const StarFace> star(std::uint32_t w) const {
     return {star_.data() + star_first_[w], star_first_[w + 1] - star_first_[w]};
   }
@@ -173,7 +188,10 @@ struct TriangleImage {
   double reference_area = 0.0;  ///< signed area of the reference face in the same chart
 };
 
-inline TriangleImage image_of(const BaseCharts& charts, std::span<const BaseLocation> loc, const Triangle& t) {
+/// `Charts` is BaseCharts (faces are base faces) or the replay's charts of the current front
+/// (faces are MT triangles): both give common_vertex and chart_corners.
+template <class Charts>
+TriangleImage image_of(const Charts& charts, std::span<const BaseLocation> loc, const Triangle& t) {
   TriangleImage im;
   for (int i = 0; i < 3; ++i) {
     if (!loc[t[i]].valid()) return im;
@@ -196,6 +214,14 @@ inline TriangleImage image_of(const BaseCharts& charts, std::span<const BaseLoca
   const auto& ref = charts.chart_corners(w, im.faces[0]);
   im.reference_area = 0.5 * orient(ref[0], ref[1], ref[2]);
   return im;
+}
+
+/// Whether an image counts as a positive (unfolded, not collapsed) triangle: the test of
+/// check_bijectivity (signed area at least 1e-14 of its reference face).
+inline bool positive_image(const TriangleImage& im) {
+  if (im.kind != TriangleImage::Kind::one_face && im.kind != TriangleImage::Kind::vertex_chart) return false;
+  const double area = 0.5 * orient(im.q[0], im.q[1], im.q[2]);
+  return !(std::abs(area) < 1e-14 * im.reference_area) && !(area < 0.0);
 }
 
 }  // namespace hpdsmt::param_detail

@@ -37,10 +37,17 @@ struct ParamOptions {
   double h = 1.0;
   StarAngles angles = StarAngles::geometric;
   InitialLocation initial = InitialLocation::closest_point;
-  /// MAPS' local fix for the input triangles the projection onto |T_0| folds: passes of
-  /// moving a vertex of a folded or collapsed triangle to the mean of its neighbours' images
-  /// in a chart of the base domain, kept only when fewer of its triangles fold; 0 disables.
+  /// MAPS' local fix: passes of moving a vertex of a folded or collapsed input triangle to
+  /// the mean of its neighbours' images (or towards it) in a chart of the current front, kept
+  /// only when fewer of its triangles fold; run on |T_0|, after every removal that folds an
+  /// input triangle, and on the result; 0 disables.
   int untangle_passes = 10;
+  /// MAPS' other remedy, keeping the vertex: a removal that still folds input triangles after
+  /// the local fix and a re-flattening with h = 0 and on the unit disk is left out of the front,
+  /// with every node above it in the DAG (the front stays valid and keeps the MT's shape
+  /// bounds; it is a little larger than requested). false: every removal of the requested
+  /// front is replayed, folds or not.
+  bool keep_folding_vertices = true;
 };
 
 /// A point of the base domain: base face `face` (an index into the base mesh's triangles)
@@ -71,14 +78,27 @@ struct ParamStats {
   std::size_t initial_back_facing = 0;  ///< closest T_0 triangle faced away from the vertex normal
   std::size_t initial_back_facing_fixed = 0;  ///< of those, relocated to a front-facing triangle nearby
   std::size_t initial_normal_line = 0;  ///< located on the normal line (else: closest point)
-  std::size_t folded_before_untangle = 0;  ///< input triangles whose image folded or collapsed before the fix
-  std::size_t untangle_moves = 0;          ///< vertex moves the fix kept
+  /// Input triangles whose image folds or collapses on |T_0| (in the charts of T_0), and
+  /// those whose vertices lie in T_0 triangles without a common vertex (no chart yet).
+  std::size_t folded_at_root = 0;
+  std::size_t no_chart_at_root = 0;
+  /// Remedies for a removal that folds input triangles (the folds are counted in the charts of
+  /// the front after the removal, against the same triangles before it):
+  std::size_t folding_removals = 0;  ///< removals whose polar map folded input triangles
+  std::size_t local_fixes = 0;       ///< ... made fold-free by the local fix (untangling)
+  std::size_t reflattenings = 0;     ///< ... made fold-free by flattening with h = 0 or on the unit disk
+  std::size_t kept_vertices = 0;     ///< ... left out of the front (keep the vertex)
+  std::size_t kept_above = 0;        ///< nodes left out because they lie above a kept vertex in the DAG
+  std::size_t untangle_moves = 0;    ///< vertex moves the local fix kept, in all its runs
+  std::size_t folded_before_final_fix = 0;  ///< folded or collapsed images before the last untangling
   std::size_t unmapped_vertices = 0;  ///< input vertices without a base location (0 unless the MT is broken)
   std::size_t unmapped_samples = 0;   ///< MT samples used by no root triangle
   double seconds = 0.0;
 };
 
 struct Parametrization {
+  /// The front used: the requested one minus the kept vertices and the nodes above them.
+  std::vector<std::uint8_t> applied;
   /// The base mesh: the front's triangles over its samples (extract/front.h); base face f is
   /// MT triangle base.face_triangle[f].
   FrontMesh base;
@@ -88,8 +108,9 @@ struct Parametrization {
 };
 
 /// Parametrizes `input` (the mesh the MT was built from) over the front given by `applied`
-/// (one flag per node, a valid front: check_front). Throws InvalidArgument for an invalid
-/// front or an MT whose removal floor is not the star of its sample.
+/// (one flag per node, a valid front: check_front), or over a slightly larger front when
+/// removals are kept (ParamOptions::keep_folding_vertices). Throws InvalidArgument for an
+/// invalid front or an MT whose removal floor is not the star of its sample.
 [[nodiscard]] Parametrization parametrize(const MtGraph& graph, const TriangleMesh& input,
                                           std::span<const std::uint8_t> applied,
                                           const ParamOptions& options = {});
