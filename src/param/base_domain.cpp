@@ -83,6 +83,13 @@ class FrontCharts {
     }
   }
   [[nodiscard]] std::span<const std::uint32_t> around(std::uint32_t s) const { return around_[s]; }
+  [[nodiscard]] const Triangle& triangle(std::uint32_t t) const { return mt_->triangles[t].vertices; }
+  [[nodiscard]] const Vec3& position(std::uint32_t s) const { return mt_->samples[s].position; }
+  /// Whether images may be drawn with a face unfolded beside a star (image_chart_vertex): off
+  /// during the replay, where the fronts are finer than the input and such images mean
+  /// little; on for the front reached, as in check_bijectivity.
+  [[nodiscard]] bool unfolds() const { return unfolds_; }
+  void set_unfolds(bool on) { unfolds_ = on; }
 
   [[nodiscard]] std::span<const param_detail::StarFace> star(std::uint32_t w) const {
     if (built_[w] == 0) build(w);
@@ -155,6 +162,7 @@ class FrontCharts {
   std::vector<std::vector<std::uint32_t>> around_;
   mutable std::vector<std::vector<param_detail::StarFace>> star_;
   mutable std::vector<std::uint8_t> built_;
+  bool unfolds_ = false;
 };
 
 // The input mesh as the replay needs it: triangles, the triangles around each vertex, rings.
@@ -660,6 +668,8 @@ Parametrization parametrize(const MtGraph& graph, const TriangleMesh& input, std
   }
 
   // -- the last local fix, on the front reached ------------------------------------------
+  charts.set_unfolds(true);
+  restatus_all();
   stats.folded_before_final_fix = count(ImageStatus::folded) + count(ImageStatus::no_chart);
   if (stats.folded_before_final_fix > 0) {
     stats.untangle_moves += untangle(charts, in, loc, all_triangles, options.untangle_passes, true, moved_to_bucket);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -93,6 +94,71 @@ inline std::vector<Vec2> polar_layout(const Vec3& center, std::span<const Vec3> 
   return out;
 }
 
+/// Face f (vertices fv counter-clockwise, positions fp) laid out beside a chart face g (vertices
+/// gv, corners gc) across the edge they share, with f's 3D shape: the chart extended by one
+/// face. Nothing when they share no edge.
+inline std::optional<std::array<Vec2, 3>> unfold_across(const Triangle& fv, const std::array<Vec3, 3>& fp,
+                                                        const Triangle& gv, const std::array<Vec2, 3>& gc) {
+  const auto in_g = [&](std::uint32_t x) {
+    for (int k = 0; k < 3; ++k) {
+      if (gv[k] == x) return k;
+    }
+    return -1;
+  };
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3, k = (i + 2) % 3;
+    const int ga = in_g(fv[i]), gb = in_g(fv[j]);
+    if (ga < 0 || gb < 0 || in_g(fv[k]) >= 0) continue;
+    const Vec3 e = fp[j] - fp[i], d = fp[k] - fp[i];
+    const double ee = dot(e, e);
+    if (!(ee > 0.0)) return std::nullopt;
+    const double along = dot(d, e) / ee, across = norm(cross(e, d)) / ee;
+    const Vec2 a = gc[static_cast<std::size_t>(ga)], b = gc[static_cast<std::size_t>(gb)];
+    const Vec2 ab = b - a;
+    std::array<Vec2, 3> out;
+    out[static_cast<std::size_t>(i)] = a;
+    out[static_cast<std::size_t>(j)] = b;
+    out[static_cast<std::size_t>(k)] = a + ab * along + Vec2{-ab.y, ab.x} * across;
+    return out;
+  }
+  return std::nullopt;
+}
+
+/// Corners of face f in the chart of w: its star corners, or f unfolded beside a star face.
+template <class Charts>
+std::optional<std::array<Vec2, 3>> image_corners(const Charts& charts, std::uint32_t w, std::uint32_t f) {
+  if (const auto* c = charts.corners(w, f)) return *c;
+  const Triangle& fv = charts.triangle(f);
+  const std::array<Vec3, 3> fp{charts.position(fv[0]), charts.position(fv[1]), charts.position(fv[2])};
+  for (const StarFace& s : charts.star(w)) {
+    if (auto u = unfold_across(fv, fp, charts.triangle(s.face), s.corners)) return u;
+  }
+  return std::nullopt;
+}
+
+/// The chart an input triangle's image is drawn in, given the faces holding its vertices: the
+/// smallest vertex common to them; else the smallest vertex of theirs whose star holds each
+/// face or shares an edge with it (that face unfolded beside it, unfold_across), for images
+/// across a small base face, when the charts allow it (`unfolds()`); else none. `Charts`
+/// gives star, corners, triangle and position.
+template <class Charts>
+std::uint32_t image_chart_vertex(const Charts& charts, std::span<const std::uint32_t> faces) {
+  const std::uint32_t common = charts.common_vertex(faces);
+  if (common != BaseLocation::none || !charts.unfolds()) return common;
+  std::vector<std::uint32_t> candidates;
+  for (std::uint32_t f : faces) {
+    for (std::uint32_t w : charts.triangle(f)) candidates.push_back(w);
+  }
+  std::sort(candidates.begin(), candidates.end());
+  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  for (std::uint32_t w : candidates) {
+    bool all = true;
+    for (std::uint32_t f : faces) all = all && image_corners(charts, w, f).has_value();
+    if (all) return w;
+  }
+  return BaseLocation::none;
+}
+
 /// For every base vertex w, its star laid out in the plane by polar_layout. Each star face
 /// keeps its corners in the base mesh's vertex order, so a base location maps into the chart
 /// linearly.
@@ -135,6 +201,9 @@ class BaseCharts {
   }
 
   [[nodiscard]] const TriangleMesh& mesh() const { return mesh_; }
+  [[nodiscard]] const Triangle& triangle(std::uint32_t face) const { return soup_->triangles[face]; }
+  [[nodiscard]] const Vec3& position(std::uint32_t w) const { return soup_->points[w]; }
+  [[nodiscard]] bool unfolds() const { return true; }
   [[nodiscard]] const TriangleSoup& soup() const { return *soup_; }
 
   using StarFace = param_detail::StarFace;
@@ -203,15 +272,19 @@ TriangleImage image_of(const Charts& charts, std::span<const BaseLocation> loc, 
     im.reference_area = 0.5 * orient(equilateral()[0], equilateral()[1], equilateral()[2]);
     return im;
   }
-  const std::uint32_t w = charts.common_vertex(im.faces);
+  const std::uint32_t w = image_chart_vertex(charts, im.faces);
   if (w == BaseLocation::none) {
     im.kind = TriangleImage::Kind::no_chart;
     return im;
   }
   im.kind = TriangleImage::Kind::vertex_chart;
   im.chart_vertex = w;
-  for (int i = 0; i < 3; ++i) im.q[i] = at(charts.chart_corners(w, im.faces[i]), bary_of(loc[t[i]]));
-  const auto& ref = charts.chart_corners(w, im.faces[0]);
+  std::array<Vec2, 3> ref{};
+  for (int i = 0; i < 3; ++i) {
+    const std::array<Vec2, 3> c = *image_corners(charts, w, im.faces[i]);
+    if (i == 0) ref = c;
+    im.q[i] = at(c, bary_of(loc[t[i]]));
+  }
   im.reference_area = 0.5 * orient(ref[0], ref[1], ref[2]);
   return im;
 }
