@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "../extract/extract_test_support.h"
 #include "hpdsmt/extract/extractor.h"
@@ -227,36 +228,103 @@ TEST(Parametrization, BaseEdgesAreTracedAndChartsCoverEveryFace) {
   for (std::size_t c : per_face) EXPECT_GT(c, 0u);
 }
 
+// The front a parametrization reached: valid, the requested one minus kept nodes (each kept
+// removal puts back its n floor triangles for its n - 2 new ones), within the MT's shape bounds.
+void expect_reached_front(const test::MtFixture& f, std::span<const std::uint8_t> requested, const Parametrization& p,
+                          double ratio, const std::string& what) {
+  ASSERT_EQ(p.applied.size(), requested.size());
+  EXPECT_EQ(check_front(*f.graph, p.applied), "") << what;
+  std::size_t left_out = 0;
+  for (std::size_t j = 0; j < requested.size(); ++j) {
+    EXPECT_LE(p.applied[j], requested[j]) << what << " node " << j;
+    left_out += requested[j] != 0 && p.applied[j] == 0 ? 1 : 0;
+  }
+  EXPECT_EQ(left_out, p.stats.kept_vertices + p.stats.kept_above) << what;
+  EXPECT_EQ(p.stats.folding_removals, p.stats.local_fixes + p.stats.reflattenings + p.stats.kept_vertices) << what;
+  EXPECT_EQ(p.base.mesh.triangles.size(), front_triangles(*f.graph, requested).size() + 2 * left_out) << what;
+  EXPECT_EQ(count_bound_violations(p.base.mesh, ratio).violating_triangles, 0u) << what;
+}
+
+// On the heap: the graph points into the fixture's MT.
+std::unique_ptr<test::MtFixture> data_mt(const char* file, const std::string& path, std::optional<double> radius,
+                                         long long genus) {
+  auto f = std::make_unique<test::MtFixture>();
+  f->name = file;
+  f->mesh = load_closed_surface(path).mesh;
+  SamplingOptions opt;
+  if (radius) opt.finest_radius = *radius;
+  f->sampling = sample_hierarchy(f->mesh, opt);
+  f->mt = build_mt(f->mesh, f->sampling).mt;
+  f->genus = genus;
+  f->graph = std::make_unique<MtGraph>(f->mt);
+  return f;
+}
+
 // Real meshes at coarse radii (fast; topology recovery is needed at these radii).
 class ParamData : public ::testing::TestWithParam<std::tuple<const char*, double, long long>> {};
 
-// Measured: the drain maps of these coarse MTs fold a handful of input triangles (MAPS-style
-// tracking moves vertices only; the local fix removes most folds, not all), so the test
-// bounds them rather than asserting bijectivity; a 300-triangle front is bijective.
-TEST_P(ParamData, DrainMapFoldsAtMostAFewTriangles) {
+TEST_P(ParamData, DrainMapIsBijective) {
   const auto& [file, radius, genus] = GetParam();
   HPDSMT_REQUIRE_DATA(path, file);
-  test::MtFixture f;
-  f.name = file;
-  f.mesh = load_closed_surface(path).mesh;
-  SamplingOptions opt;
-  opt.finest_radius = radius;
-  f.sampling = sample_hierarchy(f.mesh, opt);
-  f.mt = build_mt(f.mesh, f.sampling).mt;
-  f.genus = genus;
-  f.graph = std::make_unique<MtGraph>(f.mt);
+  const auto fixture = data_mt(file, path, radius, genus);
+  const test::MtFixture& f = *fixture;
+  // T_0 is finer than the input: a few input triangles straddle T_0 triangles with no
+  // common vertex (measured: kitten 4, fertility 98 of 9,000), none folds.
   std::vector<std::uint8_t> root_only(f.graph->n_nodes(), 0);
   root_only[0] = 1;
   (void)check_param(f, root_only, {}, std::string(file) + " root", false, 0.02);
-  const Parametrization p = check_param(f, drain_front(*f.graph), {}, std::string(file) + " drain", false, 0.005);
+  const std::vector<std::uint8_t> drain = drain_front(*f.graph);
+  const Parametrization p = check_param(f, drain, {}, std::string(file) + " drain");
+  expect_reached_front(f, drain, p, f.sampling.ratio, std::string(file) + " drain");
   EXPECT_EQ(analyze_topology(p.base.mesh).genus, genus);
   const TracedEdges e = trace_base_edges(p, f.mesh);
   std::printf("[param] %s traced edges: %zu of %zu complete\n", file, e.complete, e.base_edges);
-  EXPECT_GE(e.complete * 10, e.base_edges * 8);  // measured: kitten 74/81, fertility 238/276
+  EXPECT_GE(e.complete * 10, e.base_edges * 8);  // measured: kitten 77/84, fertility 381/411
 }
 
 INSTANTIATE_TEST_SUITE_P(Meshes, ParamData,
                          ::testing::Values(std::tuple{"kitten.off", 6.0, 1LL}, std::tuple{"fertility.off", 8.0, 4LL}),
+                         [](const auto& param_info) {
+                           std::string n = std::get<0>(param_info.param);
+                           return n.substr(0, n.find('.'));
+                         });
+
+// The meshes at the default radius (the MTs `hpdsmt build` writes): the drain map,
+// with the vertices kept where a removal folds, is bijective: no input triangle folds or
+// collapses in the base domain, every one has a chart, every input vertex is mapped, and the
+// distortion is measured.
+class ParamDrainData : public ::testing::TestWithParam<std::tuple<const char*, long long>> {};
+
+TEST_P(ParamDrainData, DefaultRadiusDrainMapIsBijective) {
+  const auto& [file, genus] = GetParam();
+  HPDSMT_REQUIRE_DATA(path, file);
+  const auto fixture = data_mt(file, path, std::nullopt, genus);
+  const test::MtFixture& f = *fixture;
+  const std::vector<std::uint8_t> drain = drain_front(*f.graph);
+  BijectivityReport b;
+  const Parametrization p = check_param(f, drain, {}, std::string(file) + " default drain", true, 0.0, &b);
+  EXPECT_EQ(b.folded, 0u);
+  EXPECT_EQ(b.degenerate, 0u);
+  EXPECT_EQ(b.no_common_vertex, 0u);
+  EXPECT_EQ(b.unmapped, 0u);
+  expect_reached_front(f, drain, p, f.sampling.ratio, std::string(file) + " default drain");
+  EXPECT_EQ(analyze_topology(p.base.mesh).genus, genus);
+  std::printf("[param] %s default drain: %zu base faces (drain %zu); folding removals %zu: local fix %zu, "
+              "re-flattened %zu, kept %zu (+%zu above)\n",
+              file, p.base.mesh.triangles.size(), front_triangles(*f.graph, drain).size(), p.stats.folding_removals,
+              p.stats.local_fixes, p.stats.reflattenings, p.stats.kept_vertices, p.stats.kept_above);
+  // The remedy is what makes it bijective where a vertex was kept: replaying every removal
+  // folds input triangles (measured: kitten 12, elephant 1).
+  if (p.stats.kept_vertices > 0) {
+    const BijectivityReport all = check_bijectivity(
+        parametrize(*f.graph, f.mesh, drain, {.keep_folding_vertices = false}), f.mesh);
+    std::printf("[param] %s default drain, every removal replayed: %zu folded\n", file, all.folded);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Meshes, ParamDrainData,
+                         ::testing::Values(std::tuple{"kitten.off", 1LL}, std::tuple{"bunny00.off", 0LL},
+                                           std::tuple{"fertility.off", 4LL}, std::tuple{"elephant.off", 3LL}),
                          [](const auto& param_info) {
                            std::string n = std::get<0>(param_info.param);
                            return n.substr(0, n.find('.'));
