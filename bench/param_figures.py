@@ -20,8 +20,8 @@ import math
 import os
 import platform
 import shlex
-import struct
 import subprocess
+import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -232,7 +232,7 @@ def main():
         if name in a.pictures.split(","):
             render(name, prefix, out / f"param_{name}.png", j)
             log(f"wrote {out / f'param_{name}.png'}")
-    command = "/usr/bin/python3 bench/param_figures.py" + (f" --meshes {a.meshes}" if a.meshes else "")
+    command = " ".join(["/usr/bin/python3", "bench/param_figures.py"] + [shlex.quote(x) for x in sys.argv[1:]])
     (out / "param_drains.md").write_text(table(rows, command))
     log(f"wrote {out / 'param_drains.md'}")
 
