@@ -60,7 +60,7 @@ struct BaseLocation {
 };
 
 struct ParamStats {
-  std::size_t nodes_applied = 0;  ///< vertex removals replayed (the front's applied nodes, root excluded)
+  std::size_t nodes_applied = 0;  ///< vertex removals replayed (the reached front's applied nodes, root excluded)
   /// Failure case 1 of §8: a new triangle of the preset retriangulation is flipped or
   /// degenerate in the polar flattening of the star (the two planar domains do not coincide);
   /// the star was flattened on the unit disk (r = 1) instead.
@@ -90,7 +90,7 @@ struct ParamStats {
   std::size_t kept_vertices = 0;     ///< ... left out of the front (keep the vertex)
   std::size_t kept_above = 0;        ///< nodes left out because they lie above a kept vertex in the DAG
   std::size_t untangle_moves = 0;    ///< vertex moves the local fix kept, in all its runs
-  std::size_t folded_before_final_fix = 0;  ///< folded or collapsed images before the last untangling
+  std::size_t folded_before_final_fix = 0;  ///< images folded, collapsed or without chart before the last untangling
   std::size_t unmapped_vertices = 0;  ///< input vertices without a base location (0 unless the MT is broken)
   std::size_t unmapped_samples = 0;   ///< MT samples used by no root triangle
   double seconds = 0.0;
