@@ -73,16 +73,29 @@ def run_aip(mesh, faces, d, reuse):
     text = mlx_text(faces, (d / "aip.abs").resolve())
     cmd = aip_command(Path(mesh).resolve(), d.resolve())
     done = (d / "aip_remesh.off").exists() and (d / "stdout.txt").exists()
+    failures = []
     if reuse and done and (d / "aip.mlx").read_text() == text:
         log(f"reusing {d} (--reuse-aip)")
     else:
         (d / "aip.mlx").write_text(text)
-        log("+", " ".join(shlex.quote(str(c)) for c in cmd))
-        with open(d / "stdout.txt", "w") as out, open(d / "stderr.txt", "w") as err:
-            code = subprocess.run([str(c) for c in cmd], stdout=out, stderr=err).returncode
-        if code != 0 or not (d / "aip_remesh.off").exists():
-            raise RuntimeError(f"meshlabserver failed (exit {code}); see {d}/stderr.txt")
+        # meshlabserver 2020.09 sometimes exits 255 early in this filter (bench/evaluate.py):
+        # one retry when a run fails within two minutes.
+        for attempt in (1, 2):
+            log("+", " ".join(shlex.quote(str(c)) for c in cmd))
+            t0 = time.monotonic()
+            with open(d / "stdout.txt", "w") as out, open(d / "stderr.txt", "w") as err:
+                code = subprocess.run([str(c) for c in cmd], stdout=out, stderr=err).returncode
+            failures.append(f"attempt {attempt}: exit {code} after {time.monotonic() - t0:.0f} s")
+            if code == 0 and (d / "aip_remesh.off").exists():
+                failures.pop()
+                break
+            if time.monotonic() - t0 > 120:
+                break
     stdout = (d / "stdout.txt").read_text(errors="replace")
+    if not (d / "aip_remesh.off").exists():
+        return {"error": "; ".join(failures) or "no output", "command": " ".join(shlex.quote(str(c)) for c in cmd),
+                "gathered": re.findall(r"GATHERING ABSTRACT DOMAIN faces:\s*(\d+)\s+AREA\s+distorsion:([0-9.eE+-]+)"
+                                       r"\s*;\s*ANGLE distorsion:([0-9.eE+-]+)", stdout)[-1:]}
     gathered = re.findall(r"GATHERING ABSTRACT DOMAIN faces:\s*(\d+)\s+AREA\s+distorsion:([0-9.eE+-]+)\s*;\s*"
                           r"ANGLE distorsion:([0-9.eE+-]+)", stdout)
     final = [g for g in gathered if int(g[0]) == faces] or gathered[-1:]
@@ -93,7 +106,8 @@ def run_aip(mesh, faces, d, reuse):
     l2 = re.findall(r"One way stretch efficiency: ([0-9.]+)", logtext)
     return {"abstract_faces": int(final[-1][0]), "area_distortion": float(final[-1][1]),
             "angle_distortion": float(final[-1][2]), "l2_stretch_efficiency": float(l2[-1]) if l2 else None,
-            "wall_seconds": float(wall[-1]) if wall else None, "command": " ".join(shlex.quote(str(c)) for c in cmd)}
+            "wall_seconds": float(wall[-1]) if wall else None, "command": " ".join(shlex.quote(str(c)) for c in cmd),
+            "failed_attempts": failures}
 
 
 def repair_remesh(src, dst):
@@ -150,6 +164,13 @@ def main():
         ours_wall = time.monotonic() - t0
         faces = ours["base"]["triangles"]
         aip = run_aip(mesh, faces, work / "aip" / name, a.reuse_aip)
+        ours["remesh_stats"] = json.loads(run([hpdsmt, "stats", work / f"{name}_remesh.remesh.off",
+                                              "--reference", mesh, "--json"]))
+        ours["wall_seconds"] = ours_wall
+        results[name] = {"ours": ours, "aip": aip}
+        if "error" in aip:
+            log(f"AIP failed on {name}: {aip['error']}")
+            continue
         fixed = work / "aip" / name / "aip_remesh_fixed.off"
         aip["remesh_indices_repaired"] = repair_remesh(work / "aip" / name / "aip_remesh.off", fixed)
         aip_info = json.loads(run([hpdsmt, "info", fixed, "--json"]))
@@ -157,10 +178,6 @@ def main():
         aip["remesh_closed_manifold_same_genus"] = bool(aip_info.get("closed") and aip_info.get("manifold") and
                                                         aip_info.get("genus") == in_info.get("genus"))
         aip["remesh_stats"] = json.loads(run([hpdsmt, "stats", fixed, "--reference", mesh, "--json"]))
-        ours["remesh_stats"] = json.loads(run([hpdsmt, "stats", work / f"{name}_remesh.remesh.off",
-                                              "--reference", mesh, "--json"]))
-        ours["wall_seconds"] = ours_wall
-        results[name] = {"ours": ours, "aip": aip}
     (work / "param_aip.json").write_text(json.dumps(results, indent=1))
     Path(a.out).mkdir(parents=True, exist_ok=True)
     (Path(a.out) / "param_aip.md").write_text(report(results, a))
@@ -189,6 +206,14 @@ def report(results, a):
           "|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|"]
     for name, r in results.items():
         o, p = r["ours"], r["aip"]
+        if "error" in p:
+            last = p["gathered"][0] if p["gathered"] else None
+            md.append(f"| {name} | {o['base']['triangles']} | {o['distortion']['area']:.3f} | "
+                      f"{o['distortion']['angle']:.3f} | {100 * o['distortion']['measured_area_fraction']:.0f}% | "
+                      f"{'yes' if o['bijectivity']['bijective'] else 'no'} | **failed** ({p['error']})"
+                      + (f"; last printed before failing: {last[0]} faces, area {float(last[1]):.3f}, angle "
+                         f"{float(last[2]):.3f}" if last else "") + f" | | | | {o['wall_seconds']:.1f} | |")
+            continue
         l2 = "–" if p["l2_stretch_efficiency"] is None else f"{p['l2_stretch_efficiency']:.3f}"
         wall = "–" if p["wall_seconds"] is None else f"{p['wall_seconds']:.0f}"
         md.append(f"| {name} | {o['base']['triangles']} | {o['distortion']['area']:.3f} | "
@@ -204,12 +229,15 @@ def report(results, a):
            "|---|---|---:|---:|---:|---:|---:|---:|"]
     for name, r in results.items():
         md.append(f"| {name} | HPDS-MT param, K = {OURS_K} | {stat_cells(r['ours']['remesh_stats'])} |")
-        md.append(f"| {name} | AIP remeshing, rate {SAMPLING_RATE} | {stat_cells(r['aip']['remesh_stats'])} |")
+        if "remesh_stats" in r["aip"]:
+            md.append(f"| {name} | AIP remeshing, rate {SAMPLING_RATE} | {stat_cells(r['aip']['remesh_stats'])} |")
+        else:
+            md.append(f"| {name} | AIP remeshing, rate {SAMPLING_RATE} | failed | | | | | |")
     md += ["", "MeshLab 2020.09 writes the remesh with face indices into its vertex array before compaction "
            "(indices past the vertex count); `bench/param_aip.py` renumbers them by rank "
            + ", ".join(f"({n}: repaired {'yes' if r['aip']['remesh_indices_repaired'] else 'not needed'}, result "
                        f"closed manifold of the input's genus: {'yes' if r['aip']['remesh_closed_manifold_same_genus'] else '**no**'})"
-                       for n, r in results.items()) + ".", "", "AIP commands:", ""]
+                       for n, r in results.items() if "remesh_stats" in r["aip"]) + ".", "", "AIP commands:", ""]
     md += [f"- {n}: `{r['aip']['command']}`" for n, r in results.items()]
     return "\n".join(md) + "\n"
 
