@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -60,10 +61,107 @@ inline Vec2 at(const std::array<Vec2, 3>& corners, const std::array<double, 3>& 
   return corners[0] * b[0] + corners[1] * b[1] + corners[2] * b[2];
 }
 
-/// For every base vertex w, its star laid out in the plane by the polar map with h = 1 (the
-/// 3D distances to w kept, the angles scaled to sum 2 pi), or as a regular polygon on the unit
-/// circle when a scaled angle would reach pi. Each star face keeps its corners in the base
-/// mesh's vertex order, so a base location maps into the chart linearly.
+/// A star face of a chart: the face and its corners in the chart, in the face's vertex order.
+struct StarFace {
+  std::uint32_t face;
+  std::array<Vec2, 3> corners;
+};
+
+/// The polar layout of a star around `center` (the chart of a base vertex and of a vertex of
+/// the front during the replay): the ring vertices, counter-clockwise, keep their 3D distance
+/// to the center (h = 1) and their angles, scaled to sum 2 pi; when a scaled angle would reach
+/// pi (or the angles are degenerate) the ring is a regular polygon on the unit circle instead.
+/// Every triangle (center, ring[k], ring[k + 1]) is then positive in the layout.
+inline std::vector<Vec2> polar_layout(const Vec3& center, std::span<const Vec3> ring) {
+  const std::size_t n = ring.size();
+  std::vector<double> theta(n);
+  double total = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3 a = ring[k] - center;
+    const Vec3 b = ring[(k + 1) % n] - center;
+    theta[k] = std::atan2(norm(cross(a, b)), dot(a, b));
+    total += theta[k];
+  }
+  bool regular = !(total > 0.0);
+  for (double t : theta) regular = regular || !(t * 2.0 * std::numbers::pi / total < std::numbers::pi * 0.999);
+  std::vector<Vec2> out(n);
+  double psi = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double r = regular ? 1.0 : distance(ring[k], center);
+    out[k] = {r * std::cos(psi), r * std::sin(psi)};
+    psi += regular ? 2.0 * std::numbers::pi / static_cast<double>(n) : theta[k] * 2.0 * std::numbers::pi / total;
+  }
+  return out;
+}
+
+/// Face f (vertices fv counter-clockwise, positions fp) laid out beside a chart face g (vertices
+/// gv, corners gc) across the edge they share, with f's 3D shape: the chart extended by one
+/// face. Nothing when they share no edge.
+inline std::optional<std::array<Vec2, 3>> unfold_across(const Triangle& fv, const std::array<Vec3, 3>& fp,
+                                                        const Triangle& gv, const std::array<Vec2, 3>& gc) {
+  const auto in_g = [&](std::uint32_t x) {
+    for (int k = 0; k < 3; ++k) {
+      if (gv[k] == x) return k;
+    }
+    return -1;
+  };
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3, k = (i + 2) % 3;
+    const int ga = in_g(fv[i]), gb = in_g(fv[j]);
+    if (ga < 0 || gb < 0 || in_g(fv[k]) >= 0) continue;
+    const Vec3 e = fp[j] - fp[i], d = fp[k] - fp[i];
+    const double ee = dot(e, e);
+    if (!(ee > 0.0)) return std::nullopt;
+    const double along = dot(d, e) / ee, across = norm(cross(e, d)) / ee;
+    const Vec2 a = gc[static_cast<std::size_t>(ga)], b = gc[static_cast<std::size_t>(gb)];
+    const Vec2 ab = b - a;
+    std::array<Vec2, 3> out;
+    out[static_cast<std::size_t>(i)] = a;
+    out[static_cast<std::size_t>(j)] = b;
+    out[static_cast<std::size_t>(k)] = a + ab * along + Vec2{-ab.y, ab.x} * across;
+    return out;
+  }
+  return std::nullopt;
+}
+
+/// Corners of face f in the chart of w: its star corners, or f unfolded beside a star face.
+template <class Charts>
+std::optional<std::array<Vec2, 3>> image_corners(const Charts& charts, std::uint32_t w, std::uint32_t f) {
+  if (const auto* c = charts.corners(w, f)) return *c;
+  const Triangle& fv = charts.triangle(f);
+  const std::array<Vec3, 3> fp{charts.position(fv[0]), charts.position(fv[1]), charts.position(fv[2])};
+  for (const StarFace& s : charts.star(w)) {
+    if (auto u = unfold_across(fv, fp, charts.triangle(s.face), s.corners)) return u;
+  }
+  return std::nullopt;
+}
+
+/// The chart an input triangle's image is drawn in, given the faces holding its vertices: the
+/// smallest vertex common to them; else the smallest vertex of theirs whose star holds each
+/// face or shares an edge with it (that face unfolded beside it, unfold_across), for images
+/// across a small base face, when the charts allow it (`unfolds()`); else none. `Charts`
+/// gives star, corners, triangle and position.
+template <class Charts>
+std::uint32_t image_chart_vertex(const Charts& charts, std::span<const std::uint32_t> faces) {
+  const std::uint32_t common = charts.common_vertex(faces);
+  if (common != BaseLocation::none || !charts.unfolds()) return common;
+  std::vector<std::uint32_t> candidates;
+  for (std::uint32_t f : faces) {
+    for (std::uint32_t w : charts.triangle(f)) candidates.push_back(w);
+  }
+  std::sort(candidates.begin(), candidates.end());
+  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  for (std::uint32_t w : candidates) {
+    bool all = true;
+    for (std::uint32_t f : faces) all = all && image_corners(charts, w, f).has_value();
+    if (all) return w;
+  }
+  return BaseLocation::none;
+}
+
+/// For every base vertex w, its star laid out in the plane by polar_layout. Each star face
+/// keeps its corners in the base mesh's vertex order, so a base location maps into the chart
+/// linearly.
 class BaseCharts {
  public:
   explicit BaseCharts(const TriangleSoup& base) : soup_(&base), mesh_(TriangleMesh::from_soup(base)) {
@@ -76,27 +174,13 @@ class BaseCharts {
       if (!same) throw InvalidArgument("base charts: the halfedge mesh renumbered the base faces");
     }
     star_first_.push_back(0);
+    std::vector<Vec3> ring_position;
     for (Vertex w : mesh_.vertices()) {
       std::vector<Halfedge> out = mesh_.outgoing_halfedges(w);
       const std::size_t n = out.size();
-      const Vec3& c = mesh_.position(w);
-      std::vector<double> theta(n);
-      double total = 0.0;
-      for (std::size_t k = 0; k < n; ++k) {
-        const Vec3 a = mesh_.position(mesh_.to_vertex(out[k])) - c;
-        const Vec3 b = mesh_.position(mesh_.to_vertex(out[(k + 1) % n])) - c;
-        theta[k] = std::atan2(norm(cross(a, b)), dot(a, b));
-        total += theta[k];
-      }
-      bool regular = !(total > 0.0);
-      for (double t : theta) regular = regular || !(t * 2.0 * std::numbers::pi / total < std::numbers::pi * 0.999);
-      std::vector<Vec2> ring(n);
-      double psi = 0.0;
-      for (std::size_t k = 0; k < n; ++k) {
-        const double r = regular ? 1.0 : distance(mesh_.position(mesh_.to_vertex(out[k])), c);
-        ring[k] = {r * std::cos(psi), r * std::sin(psi)};
-        psi += regular ? 2.0 * std::numbers::pi / static_cast<double>(n) : theta[k] * 2.0 * std::numbers::pi / total;
-      }
+      ring_position.clear();
+      for (std::size_t k = 0; k < n; ++k) ring_position.push_back(mesh_.position(mesh_.to_vertex(out[k])));
+      const std::vector<Vec2> ring = polar_layout(mesh_.position(w), ring_position);
       for (std::size_t k = 0; k < n; ++k) {
         const Face f = mesh_.face(out[k]);
         const Triangle& t = base.triangles[f.idx];
@@ -117,12 +201,12 @@ class BaseCharts {
   }
 
   [[nodiscard]] const TriangleMesh& mesh() const { return mesh_; }
+  [[nodiscard]] const Triangle& triangle(std::uint32_t face) const { return soup_->triangles[face]; }
+  [[nodiscard]] const Vec3& position(std::uint32_t w) const { return soup_->points[w]; }
+  [[nodiscard]] bool unfolds() const { return true; }
   [[nodiscard]] const TriangleSoup& soup() const { return *soup_; }
 
-  struct StarFace {
-    std::uint32_t face;
-    std::array<Vec2, 3> corners;
-  };
+  using StarFace = param_detail::StarFace;
   [[nodiscard]] std::span<const StarFace> star(std::uint32_t w) const {
     return {star_.data() + star_first_[w], star_first_[w + 1] - star_first_[w]};
   }
@@ -173,7 +257,10 @@ struct TriangleImage {
   double reference_area = 0.0;  ///< signed area of the reference face in the same chart
 };
 
-inline TriangleImage image_of(const BaseCharts& charts, std::span<const BaseLocation> loc, const Triangle& t) {
+/// `Charts` is BaseCharts (faces are base faces) or the replay's charts of the current front
+/// (faces are MT triangles): both give common_vertex and chart_corners.
+template <class Charts>
+TriangleImage image_of(const Charts& charts, std::span<const BaseLocation> loc, const Triangle& t) {
   TriangleImage im;
   for (int i = 0; i < 3; ++i) {
     if (!loc[t[i]].valid()) return im;
@@ -185,17 +272,29 @@ inline TriangleImage image_of(const BaseCharts& charts, std::span<const BaseLoca
     im.reference_area = 0.5 * orient(equilateral()[0], equilateral()[1], equilateral()[2]);
     return im;
   }
-  const std::uint32_t w = charts.common_vertex(im.faces);
+  const std::uint32_t w = image_chart_vertex(charts, im.faces);
   if (w == BaseLocation::none) {
     im.kind = TriangleImage::Kind::no_chart;
     return im;
   }
   im.kind = TriangleImage::Kind::vertex_chart;
   im.chart_vertex = w;
-  for (int i = 0; i < 3; ++i) im.q[i] = at(charts.chart_corners(w, im.faces[i]), bary_of(loc[t[i]]));
-  const auto& ref = charts.chart_corners(w, im.faces[0]);
+  std::array<Vec2, 3> ref{};
+  for (int i = 0; i < 3; ++i) {
+    const std::array<Vec2, 3> c = *image_corners(charts, w, im.faces[i]);
+    if (i == 0) ref = c;
+    im.q[i] = at(c, bary_of(loc[t[i]]));
+  }
   im.reference_area = 0.5 * orient(ref[0], ref[1], ref[2]);
   return im;
+}
+
+/// Whether an image counts as a positive (unfolded, not collapsed) triangle: the test of
+/// check_bijectivity (signed area at least 1e-14 of its reference face).
+inline bool positive_image(const TriangleImage& im) {
+  if (im.kind != TriangleImage::Kind::one_face && im.kind != TriangleImage::Kind::vertex_chart) return false;
+  const double area = 0.5 * orient(im.q[0], im.q[1], im.q[2]);
+  return !(std::abs(area) < 1e-14 * im.reference_area) && !(area < 0.0);
 }
 
 }  // namespace hpdsmt::param_detail
