@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <queue>
+#include <span>
 #include <sstream>
 #include <tuple>
 #include <unordered_map>
@@ -134,6 +135,7 @@ class Clustering {
   /// proxy_vertex[p]: the dense vertex of proxy p (sample p).
   Clustering(TriangleMesh dense, const std::vector<std::uint32_t>& proxy_vertex)
       : dense_(std::move(dense)), label_(dense_.n_vertices(), none), members_(proxy_vertex.size()) {
+    build_rings();
     std::vector<Seed> seeds;
     proxy_position_.reserve(proxy_vertex.size());
     for (std::uint32_t p = 0; p < proxy_vertex.size(); ++p) {
@@ -141,40 +143,46 @@ class Clustering {
       proxy_position_.push_back(dense_.position(Vertex(proxy_vertex[p])));
     }
     grow(seeds);
+    assigned_.clear();
   }
 
   [[nodiscard]] const TriangleMesh& mesh() const { return dense_; }
   [[nodiscard]] std::uint32_t label(std::uint32_t v) const { return label_[v]; }
-
-  /// V_p. Member lists are cleaned lazily: a vertex that moved away stays listed until read.
-  const std::vector<std::uint32_t>& members(std::uint32_t p) {
-    auto& list = members_[p];
-    list.erase(std::remove_if(list.begin(), list.end(), [&](std::uint32_t v) { return label_[v] != p; }),
-               list.end());
-    std::sort(list.begin(), list.end());
-    list.erase(std::unique(list.begin(), list.end()), list.end());
-    return list;
+  /// The neighbours of dense vertex v in rotation order: the faces at v are
+  /// (v, ring[i], ring[i + 1]), cyclically (M_d is closed).
+  [[nodiscard]] std::span<const std::uint32_t> ring(std::uint32_t v) const {
+    const RingSpan r = ring_span_[v];
+    return {ring_.data() + r.begin, r.size};
   }
+
+  /// V_p, in no particular order (every reader sorts what it derives from it). The lists
+  /// are exact: growth appends the vertices it assigns and restore() takes them back.
+  [[nodiscard]] const std::vector<std::uint32_t>& members(std::uint32_t p) const { return members_[p]; }
 
   /// Removes proxy p: its vertices go to the neighbouring clusters by region growing.
   /// Returns the vertices that changed (the old V_p).
   std::vector<std::uint32_t> remove(std::uint32_t p) {
-    std::vector<std::uint32_t> moved = members(p);
+    std::vector<std::uint32_t> moved = std::move(members_[p]);
     members_[p].clear();
     for (std::uint32_t v : moved) label_[v] = none;
-    std::vector<Seed> seeds;
+    seeds_.clear();
     for (std::uint32_t v : moved) {
-      dense_.for_each_outgoing(Vertex(v), [&](Halfedge h) {
-        const std::uint32_t l = label_[dense_.to_vertex(h).idx];
-        if (l != none) seeds.push_back({squared_distance(proxy_position_[l], dense_.position(Vertex(v))), v, l});
-      });
+      const Vec3& x = dense_.position(Vertex(v));
+      for (std::uint32_t u : ring(v)) {
+        const std::uint32_t l = label_[u];
+        if (l != none) seeds_.push_back({squared_distance(proxy_position_[l], x), v, l});
+      }
     }
-    grow(seeds);
+    assigned_.clear();
+    grow(seeds_);
     return moved;
   }
 
-  /// Undoes remove(p): the vertices it returned go back to p (the other lists clean lazily).
+  /// Undoes remove(p): the vertices it returned go back to p, and the member lists of the
+  /// clusters that took them drop them again (growth only appended to them).
   void restore(std::uint32_t p, const std::vector<std::uint32_t>& moved) {
+    for (auto it = assigned_.rbegin(); it != assigned_.rend(); ++it) members_[*it].pop_back();
+    assigned_.clear();
     for (std::uint32_t v : moved) label_[v] = p;
     members_[p] = moved;
   }
@@ -188,20 +196,36 @@ class Clustering {
   /// Returns the number of faces refined.
   std::size_t refine(std::uint32_t p) {
     if (face_mark_.size() < dense_.n_faces()) face_mark_.resize(dense_.n_faces(), 0);
+    if (vertex_mark_.size() < dense_.n_vertices()) vertex_mark_.resize(dense_.n_vertices(), 0);
     ++stamp_;
     std::vector<Face> patch;
+    std::vector<std::uint32_t> changed;  // the vertices of the patch: their rings change
     for (std::uint32_t v : members(p)) {
       dense_.for_each_outgoing(Vertex(v), [&](Halfedge h) {
         const Face f = dense_.face(h);
         if (!f.is_valid() || face_mark_[f.idx] == stamp_) return;
         face_mark_[f.idx] = stamp_;
         patch.push_back(f);
+        for (Vertex x : dense_.vertices(f)) {
+          if (vertex_mark_[x.idx] == stamp_) continue;
+          vertex_mark_[x.idx] = stamp_;
+          changed.push_back(x.idx);
+        }
       });
     }
     std::sort(patch.begin(), patch.end());
     const Sqrt3Result step = sqrt3_refine(dense_, patch, /*record_parents=*/false);
     label_.resize(dense_.n_vertices(), p);
-    for (Vertex v : step.new_vertices) members_[p].push_back(v.idx);
+    ring_span_.resize(dense_.n_vertices());
+    for (Vertex v : step.new_vertices) {
+      members_[p].push_back(v.idx);
+      changed.push_back(v.idx);
+    }
+    for (std::uint32_t v : changed) {
+      ring_span_[v] = {static_cast<std::uint32_t>(ring_.size()), 0};
+      dense_.for_each_outgoing(Vertex(v), [&](Halfedge h) { ring_.push_back(dense_.to_vertex(h).idx); });
+      ring_span_[v].size = static_cast<std::uint32_t>(ring_.size()) - ring_span_[v].begin;
+    }
     return patch.size();
   }
 
@@ -211,13 +235,41 @@ class Clustering {
     std::uint32_t vertex, proxy;
     bool operator>(const Seed& o) const { return std::tie(d, vertex, proxy) > std::tie(o.d, o.vertex, o.proxy); }
   };
+  struct RingSpan {
+    std::uint32_t begin, size;
+  };
+
+  // The rings of M_d in one flat array, in vertex order. Region growing and reading D visit
+  // only vertex neighbourhoods; through the halfedges each ring is spread over four arrays
+  // of tens of MB, here it is one run of a few indices. Rings that refinement changes are
+  // appended anew (their old slots stay unused).
+  void build_rings() {
+    const std::uint32_t nv = dense_.n_vertices();
+    ring_span_.resize(nv);
+    std::size_t total = 0;
+    for (std::uint32_t v = 0; v < nv; ++v) {
+      const std::uint32_t k = dense_.valence(Vertex(v));
+      ring_span_[v] = {static_cast<std::uint32_t>(total), k};
+      total += k;
+    }
+    if (total >= none) throw TopologyError("build_mt: the dense mesh is too large for 32-bit rings");
+    ring_.resize(total);
+    for (std::uint32_t v = 0; v < nv; ++v) {
+      std::uint32_t* out = ring_.data() + ring_span_[v].begin;
+      dense_.for_each_outgoing(Vertex(v), [&](Halfedge h) {
+        if (dense_.is_boundary(h)) throw TopologyError("build_mt: the dense mesh has a boundary");
+        *out++ = dense_.to_vertex(h).idx;
+      });
+    }
+  }
 
   // §6.4.1: pop the nearest (vertex, proxy) pair; an unassigned vertex joins that proxy
   // and pushes its unassigned neighbours, measured to the same proxy. Ties by index.
   // A push is skipped when the vertex already has a pending seed at least as good, i.e.
   // smaller in (distance, proxy): that seed pops first, so the outcome is the same as with
-  // every push kept, with far fewer heap operations.
-  void grow(std::vector<Seed>& seeds) {
+  // every push kept, with far fewer heap operations. The outcome does not depend on the
+  // order of the seeds (the heap orders them totally).
+  void grow(const std::vector<Seed>& seeds) {
     if (best_.size() < label_.size()) best_.resize(label_.size(), {inf, none});
     heap_.clear();
     const auto later = std::greater<>();
@@ -229,6 +281,7 @@ class Clustering {
       std::push_heap(heap_.begin(), heap_.end(), later);
     };
     for (const Seed& s : seeds) offer(s);
+    const std::vector<Vec3>& position = dense_.positions();
     while (!heap_.empty()) {
       std::pop_heap(heap_.begin(), heap_.end(), later);
       const Seed s = heap_.back();
@@ -237,53 +290,65 @@ class Clustering {
       label_[s.vertex] = s.proxy;
       best_[s.vertex] = {inf, none};  // reset for the next growth that frees this vertex
       members_[s.proxy].push_back(s.vertex);
+      assigned_.push_back(s.proxy);
       const Vec3& proxy = proxy_position_[s.proxy];
-      dense_.for_each_outgoing(Vertex(s.vertex), [&](Halfedge h) {
-        const Vertex u = dense_.to_vertex(h);
-        if (label_[u.idx] == none) offer({squared_distance(proxy, dense_.position(u)), u.idx, s.proxy});
-      });
+      for (std::uint32_t u : ring(s.vertex)) {
+        if (label_[u] == none) offer({squared_distance(proxy, position[u]), u, s.proxy});
+      }
     }
   }
 
   static constexpr double inf = std::numeric_limits<double>::infinity();
   TriangleMesh dense_;
+  std::vector<RingSpan> ring_span_;
+  std::vector<std::uint32_t> ring_;
   std::vector<Vec3> proxy_position_;
   std::vector<std::uint32_t> label_;
   std::vector<std::vector<std::uint32_t>> members_;
-  std::vector<std::uint32_t> face_mark_;
+  std::vector<std::uint32_t> assigned_;  // the proxy of each vertex the last growth assigned, in order
+  std::vector<std::uint32_t> face_mark_, vertex_mark_;
   std::uint32_t stamp_ = 0;
-  std::vector<Seed> heap_;  // reused by grow()
+  std::vector<Seed> seeds_;  // reused by remove()
+  std::vector<Seed> heap_;   // reused by grow()
   std::vector<std::pair<double, std::uint32_t>> best_;  // best pending seed per unlabelled vertex
 };
 
 // Delaunay triangles read from the dense faces around the given vertices (Fig. 7): a face
 // whose three vertices have three different proxies is the triangle of those proxies.
 std::vector<Tri> delaunay_triangles_near(const Clustering& c, const std::vector<std::uint32_t>& vertices) {
-  const TriangleMesh& dense = c.mesh();
   std::vector<Tri> out;
   for (std::uint32_t v : vertices) {
-    dense.for_each_outgoing(Vertex(v), [&](Halfedge h) {
-      if (dense.is_boundary(h)) return;
-      // The face of h is (v, to(h), to(next(h))).
-      const Tri t{c.label(v), c.label(dense.to_vertex(h).idx), c.label(dense.to_vertex(dense.next(h)).idx)};
-      if (t[0] != t[1] && t[1] != t[2] && t[0] != t[2]) out.push_back(canonical(t));
-    });
+    const std::span<const std::uint32_t> ring = c.ring(v);
+    if (ring.empty()) continue;
+    const std::uint32_t lv = c.label(v);
+    std::uint32_t la = c.label(ring.back());
+    for (std::uint32_t b : ring) {
+      // The face (v, a, b), a the neighbour before b in the rotation.
+      const std::uint32_t lb = c.label(b);
+      if (lv != la && la != lb && lv != lb) out.push_back(canonical({lv, la, lb}));
+      la = lb;
+    }
   }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
 
-// Directed boundary edges of a triangle set: edges whose reverse is not in the set.
+// Directed boundary edges of a triangle set: edges whose reverse is not in the set, sorted.
 std::vector<std::pair<std::uint32_t, std::uint32_t>> boundary_edges(const std::vector<Tri>& tris) {
-  std::map<std::pair<std::uint32_t, std::uint32_t>, int> count;
+  using DirectedEdge = std::pair<std::uint32_t, std::uint32_t>;
+  std::vector<DirectedEdge> edges;
+  edges.reserve(3 * tris.size());
   for (const Tri& t : tris) {
-    for (int i = 0; i < 3; ++i) ++count[{t[i], t[(i + 1) % 3]}];
+    for (int i = 0; i < 3; ++i) edges.emplace_back(t[i], t[(i + 1) % 3]);
   }
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
-  for (const auto& [e, n] : count) {
-    if (n != 1) return {{none, none}};  // an edge used twice in one direction: not a surface
-    if (count.find({e.second, e.first}) == count.end()) out.push_back(e);
+  std::sort(edges.begin(), edges.end());
+  if (std::adjacent_find(edges.begin(), edges.end()) != edges.end()) {
+    return {{none, none}};  // an edge used twice in one direction: not a surface
+  }
+  std::vector<DirectedEdge> out;
+  for (const DirectedEdge& e : edges) {
+    if (!std::binary_search(edges.begin(), edges.end(), DirectedEdge{e.second, e.first})) out.push_back(e);
   }
   return out;
 }
@@ -291,18 +356,24 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> boundary_edges(const std::v
 // TOPODISKPROPERTY (§6.4.4) for p_l: every edge at p_l of a triangle in (F_l - F_w) u NF_l
 // is adjacent to exactly two triangles of that set.
 bool topological_disk_property(std::uint32_t pl, const std::vector<Tri>& kept, const std::vector<Tri>& added) {
-  std::map<std::uint32_t, int> edge_count;  // other endpoint -> triangles
+  std::vector<std::uint32_t> ends;  // the other endpoint of each edge at p_l, once per triangle
   const auto count = [&](const Tri& t) {
     for (int i = 0; i < 3; ++i) {
       if (t[i] == pl) {
-        ++edge_count[t[(i + 1) % 3]];
-        ++edge_count[t[(i + 2) % 3]];
+        ends.push_back(t[(i + 1) % 3]);
+        ends.push_back(t[(i + 2) % 3]);
       }
     }
   };
   for (const Tri& t : kept) count(t);
   for (const Tri& t : added) count(t);
-  return std::all_of(edge_count.begin(), edge_count.end(), [](const auto& e) { return e.second == 2; });
+  std::sort(ends.begin(), ends.end());
+  for (std::size_t i = 0; i < ends.size(); i += 2) {
+    if (i + 1 >= ends.size() || ends[i + 1] != ends[i] || (i + 2 < ends.size() && ends[i + 2] == ends[i])) {
+      return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace
