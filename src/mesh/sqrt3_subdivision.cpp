@@ -12,9 +12,10 @@ namespace hpdsmt {
 namespace {
 
 // Splits `faces` (all distinct and in range), then flips the old edges with both sides in
-// `faces`. `refined[f]` says whether old face f is in `faces`.
-Sqrt3Result refine_faces(TriangleMesh& mesh, const std::vector<Face>& faces,
-                         const std::vector<bool>& refined, bool record_parents) {
+// `faces`. `refined(f)` says whether old face f is in `faces`.
+template <class Refined>
+Sqrt3Result refine_faces(TriangleMesh& mesh, const std::vector<Face>& faces, const Refined& refined,
+                         bool record_parents) {
   const std::uint32_t old_vertices = mesh.n_vertices();
 
   // Decide the flips before splitting: split reuses a face's index for only one of its thirds,
@@ -26,7 +27,7 @@ Sqrt3Result refine_faces(TriangleMesh& mesh, const std::vector<Face>& faces,
     Halfedge h = mesh.halfedge(f);
     for (int i = 0; i < 3; ++i, h = mesh.next(h)) {
       const Face g = mesh.face(TriangleMesh::opposite(h));
-      if (g.is_valid() && refined[g.idx] && f < g) to_flip.push_back(TriangleMesh::edge(h));
+      if (g.is_valid() && f < g && refined(g)) to_flip.push_back(TriangleMesh::edge(h));
     }
   }
   std::sort(to_flip.begin(), to_flip.end());
@@ -74,20 +75,27 @@ Sqrt3Result sqrt3_subdivide(TriangleMesh& mesh) {
   std::vector<Face> faces;
   faces.reserve(mesh.n_faces());
   for (Face f : mesh.faces()) faces.push_back(f);
-  const std::vector<bool> refined(mesh.n_faces(), true);
-  return refine_faces(mesh, faces, refined, true);
+  return refine_faces(mesh, faces, [](Face) { return true; }, true);
 }
 
 Sqrt3Result sqrt3_refine(TriangleMesh& mesh, const std::vector<Face>& faces, bool record_parents) {
-  std::vector<bool> refined(mesh.n_faces(), false);
-  for (Face f : faces) {
-    if (!f.is_valid() || f.idx >= mesh.n_faces()) {
-      throw InvalidArgument("sqrt3_refine: face " + std::to_string(f.idx) + " is out of range (the mesh has " +
-                            std::to_string(mesh.n_faces()) + " faces)");
+  // Membership by binary search in a sorted copy: a patch is small, the mesh is not.
+  std::vector<Face> sorted = faces;
+  std::sort(sorted.begin(), sorted.end());
+  const bool bad = (!sorted.empty() && (!sorted.back().is_valid() || sorted.back().idx >= mesh.n_faces())) ||
+                   std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end();
+  if (bad) {  // name the first bad entry in the given order
+    std::vector<bool> seen(mesh.n_faces(), false);
+    for (Face f : faces) {
+      if (!f.is_valid() || f.idx >= mesh.n_faces()) {
+        throw InvalidArgument("sqrt3_refine: face " + std::to_string(f.idx) + " is out of range (the mesh has " +
+                              std::to_string(mesh.n_faces()) + " faces)");
+      }
+      if (seen[f.idx]) throw InvalidArgument("sqrt3_refine: face " + std::to_string(f.idx) + " is listed twice");
+      seen[f.idx] = true;
     }
-    if (refined[f.idx]) throw InvalidArgument("sqrt3_refine: face " + std::to_string(f.idx) + " is listed twice");
-    refined[f.idx] = true;
   }
+  const auto refined = [&](Face g) { return std::binary_search(sorted.begin(), sorted.end(), g); };
   return refine_faces(mesh, faces, refined, record_parents);
 }
 

@@ -257,9 +257,11 @@ Halfedge TriangleMesh::new_edge(Vertex from, Vertex to) {
   const auto h = static_cast<std::uint32_t>(to_vertex_.size());
   to_vertex_.push_back(to);
   to_vertex_.push_back(from);
-  next_.resize(next_.size() + 2);
-  prev_.resize(prev_.size() + 2);
-  face_.resize(face_.size() + 2);
+  for (int i = 0; i < 2; ++i) {  // push_back, not resize: the hot path of sqrt3 stays inline
+    next_.emplace_back();
+    prev_.emplace_back();
+    face_.emplace_back();
+  }
   return Halfedge(h);
 }
 
@@ -270,7 +272,16 @@ bool TriangleMesh::is_flip_ok(Edge e) const {
   const Vertex c = to_vertex(next(h));
   const Vertex d = to_vertex(next(o));
   if (c == d) return false;
-  if (valence(to_vertex(h)) <= 3 || valence(to_vertex(o)) <= 3) return false;
+  // Valence above 3 at both ends: only the first four outgoing halfedges are looked at.
+  const auto more_than_three = [&](Vertex v) {
+    Halfedge g = halfedge(v);
+    for (int k = 0; k < 3; ++k) {
+      g = rotate(g);
+      if (g == halfedge(v)) return false;
+    }
+    return true;
+  };
+  if (!more_than_three(to_vertex(h)) || !more_than_three(to_vertex(o))) return false;
   return !find_halfedge(c, d).is_valid();
 }
 

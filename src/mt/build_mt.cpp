@@ -2,6 +2,7 @@
 #include "hpdsmt/mt/build_mt.h"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <limits>
 #include <map>
@@ -142,8 +143,14 @@ class Clustering {
       seeds.push_back({0.0, proxy_vertex[p], p});
       proxy_position_.push_back(dense_.position(Vertex(proxy_vertex[p])));
     }
-    grow(seeds);
-    assigned_.clear();
+    SeedQueue queue(/*binned=*/true);
+    grow(seeds, queue, /*record=*/false);
+    // The member lists in one pass, in vertex order, rather than ~10^5 lists grown one
+    // vertex at a time in the growth's global order.
+    std::vector<std::uint32_t> size(members_.size(), 0);
+    for (std::uint32_t l : label_) ++size[l];
+    for (std::uint32_t p = 0; p < members_.size(); ++p) members_[p].reserve(size[p]);
+    for (std::uint32_t v = 0; v < label_.size(); ++v) members_[label_[v]].push_back(v);
   }
 
   [[nodiscard]] const TriangleMesh& mesh() const { return dense_; }
@@ -174,7 +181,7 @@ class Clustering {
       }
     }
     assigned_.clear();
-    grow(seeds_);
+    grow(seeds_, queue_, /*record=*/true);
     return moved;
   }
 
@@ -239,6 +246,62 @@ class Clustering {
     std::uint32_t begin, size;
   };
 
+  // The pending seeds of a growth, least first. A binary heap for the growths of a removal;
+  // for the initial growth (every proxy at once: a front of ~10^5 seeds that a heap walks
+  // through cache misses) the seeds are binned by the leading bits of their distance, which
+  // for doubles >= 0 order like the distance, and only the lowest bin is a heap. A seed at
+  // or below that bin is smaller than every seed of a higher bin, so the pops are exactly
+  // those of one heap over all seeds.
+  class SeedQueue {
+   public:
+    explicit SeedQueue(bool binned) : binned_(binned) {}
+    [[nodiscard]] bool empty() const { return heap_.empty() && binned_count_ == 0; }
+    void push(const Seed& s) {
+      const std::uint64_t b = bin(s.d);
+      if (!binned_ || empty()) {
+        lowest_ = b;
+      } else if (b > lowest_) {
+        if (bins_.empty()) base_ = std::max(lowest_ + 1, b > bin_margin ? b - bin_margin : 0);
+        if (b < base_) {
+          bins_.insert(bins_.begin(), base_ - b, {});
+          base_ = b;
+        }
+        if (b - base_ >= bins_.size()) bins_.resize(b - base_ + 1);
+        bins_[b - base_].push_back(s);
+        ++binned_count_;
+        return;
+      }
+      heap_.push_back(s);
+      std::push_heap(heap_.begin(), heap_.end(), later);
+    }
+    /// The vertex of the seed the next pop returns when it is already in the heap, else none.
+    [[nodiscard]] std::uint32_t next_vertex() const { return heap_.empty() ? none : heap_.front().vertex; }
+    Seed pop() {
+      if (heap_.empty()) {  // the next non-empty bin becomes the heap
+        std::size_t i = lowest_ + 1 > base_ ? lowest_ + 1 - base_ : 0;
+        while (bins_[i].empty()) ++i;
+        lowest_ = base_ + i;
+        std::swap(heap_, bins_[i]);
+        binned_count_ -= heap_.size();
+        std::make_heap(heap_.begin(), heap_.end(), later);
+      }
+      std::pop_heap(heap_.begin(), heap_.end(), later);
+      const Seed s = heap_.back();
+      heap_.pop_back();
+      return s;
+    }
+
+   private:
+    static std::uint64_t bin(double d) { return std::bit_cast<std::uint64_t>(d) >> 44U; }  // 256 bins per octave
+    static constexpr std::uint64_t bin_margin = 4 * 256;  // room below the first bin for seeds pushed later
+    static constexpr std::greater<> later{};
+    bool binned_;
+    std::vector<Seed> heap_;
+    std::vector<std::vector<Seed>> bins_;  // bins_[i]: the seeds of bin base_ + i, unordered
+    std::uint64_t base_ = 0, lowest_ = 0;  // lowest_: the bin of the heap (every seed of heap_ is at or below it)
+    std::size_t binned_count_ = 0;
+  };
+
   // The rings of M_d in one flat array, in vertex order. Region growing and reading D visit
   // only vertex neighbourhoods; through the halfedges each ring is spread over four arrays
   // of tens of MB, here it is one run of a few indices. Rings that refinement changes are
@@ -269,28 +332,31 @@ class Clustering {
   // smaller in (distance, proxy): that seed pops first, so the outcome is the same as with
   // every push kept, with far fewer heap operations. The outcome does not depend on the
   // order of the seeds (the heap orders them totally).
-  void grow(const std::vector<Seed>& seeds) {
+  // `record`: append each assigned vertex to its member list and to assigned_ (for restore).
+  void grow(const std::vector<Seed>& seeds, SeedQueue& queue, bool record) {
     if (best_.size() < label_.size()) best_.resize(label_.size(), {inf, none});
-    heap_.clear();
-    const auto later = std::greater<>();
     const auto offer = [&](const Seed& s) {
       auto& b = best_[s.vertex];
       if (std::tie(b.first, b.second) <= std::tie(s.d, s.proxy)) return;
       b = {s.d, s.proxy};
-      heap_.push_back(s);
-      std::push_heap(heap_.begin(), heap_.end(), later);
+      queue.push(s);
     };
     for (const Seed& s : seeds) offer(s);
     const std::vector<Vec3>& position = dense_.positions();
-    while (!heap_.empty()) {
-      std::pop_heap(heap_.begin(), heap_.end(), later);
-      const Seed s = heap_.back();
-      heap_.pop_back();
+    while (!queue.empty()) {
+      const Seed s = queue.pop();
       if (label_[s.vertex] != none) continue;
+      if (const std::uint32_t next = queue.next_vertex(); next != none) {  // hide the next pop's misses
+        __builtin_prefetch(&label_[next]);
+        __builtin_prefetch(&ring_span_[next]);
+        __builtin_prefetch(&position[next]);
+      }
       label_[s.vertex] = s.proxy;
       best_[s.vertex] = {inf, none};  // reset for the next growth that frees this vertex
-      members_[s.proxy].push_back(s.vertex);
-      assigned_.push_back(s.proxy);
+      if (record) {
+        members_[s.proxy].push_back(s.vertex);
+        assigned_.push_back(s.proxy);
+      }
       const Vec3& proxy = proxy_position_[s.proxy];
       for (std::uint32_t u : ring(s.vertex)) {
         if (label_[u] == none) offer({squared_distance(proxy, position[u]), u, s.proxy});
@@ -309,7 +375,7 @@ class Clustering {
   std::vector<std::uint32_t> face_mark_, vertex_mark_;
   std::uint32_t stamp_ = 0;
   std::vector<Seed> seeds_;  // reused by remove()
-  std::vector<Seed> heap_;   // reused by grow()
+  SeedQueue queue_{/*binned=*/false};  // reused by the growths of remove()
   std::vector<std::pair<double, std::uint32_t>> best_;  // best pending seed per unlabelled vertex
 };
 
