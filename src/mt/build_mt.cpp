@@ -10,7 +10,6 @@
 #include <span>
 #include <sstream>
 #include <tuple>
-#include <unordered_map>
 
 #include "hpdsmt/mesh/exceptions.h"
 #include "hpdsmt/mesh/sqrt3_subdivision.h"
@@ -38,39 +37,43 @@ Tri canonical(Tri t) {
   return t;
 }
 
-std::uint64_t key(const Tri& t) {
-  return (static_cast<std::uint64_t>(t[0]) << 42) | (static_cast<std::uint64_t>(t[1]) << 21) | t[2];
-}
-
-// The current combination C: alive triangles, their lookup and per-sample incidence.
+// The current combination C: each alive triangle (canonical) listed at its three vertices
+// with its MT index. Stars are short, so a lookup scans the list of the triangle's first
+// (smallest) vertex, which holds the vertices too: no hash map, no indirection.
 class Combination {
  public:
+  struct Entry {
+    std::uint32_t id;
+    Tri t;
+  };
+
   explicit Combination(std::size_t n_samples) : incident_(n_samples) {}
 
   std::uint32_t add(MultiTriangulation& mt, const Tri& t, std::uint32_t creator) {
     const auto id = static_cast<std::uint32_t>(mt.triangles.size());
     mt.triangles.push_back({t, creator, none});
-    alive_.emplace(key(t), id);
-    for (std::uint32_t v : t) incident_[v].push_back(id);
+    for (std::uint32_t v : t) incident_[v].push_back({id, t});
     return id;
   }
 
   void remove(MultiTriangulation& mt, std::uint32_t id, std::uint32_t destroyer) {
     MtTriangle& tri = mt.triangles[id];
     tri.destroyer = destroyer;
-    alive_.erase(key(tri.vertices));
     for (std::uint32_t v : tri.vertices) {
       auto& list = incident_[v];
-      list.erase(std::find(list.begin(), list.end(), id));
+      list.erase(std::find_if(list.begin(), list.end(), [&](const Entry& e) { return e.id == id; }));
     }
   }
 
-  [[nodiscard]] bool contains(const Tri& t) const { return alive_.count(key(t)) != 0; }
-  [[nodiscard]] const std::vector<std::uint32_t>& incident(std::uint32_t v) const { return incident_[v]; }
+  /// Whether the canonical triangle t is alive.
+  [[nodiscard]] bool contains(const Tri& t) const {
+    const auto& list = incident_[t[0]];
+    return std::any_of(list.begin(), list.end(), [&](const Entry& e) { return e.t == t; });
+  }
+  [[nodiscard]] const std::vector<Entry>& incident(std::uint32_t v) const { return incident_[v]; }
 
  private:
-  std::unordered_map<std::uint64_t, std::uint32_t> alive_;  // lookups only: never iterated
-  std::vector<std::vector<std::uint32_t>> incident_;
+  std::vector<std::vector<Entry>> incident_;
 };
 
 // Morton codes (21 bits per axis) of points in their bounding box.
@@ -316,6 +319,7 @@ class Clustering {
       total += k;
     }
     if (total >= none) throw TopologyError("build_mt: the dense mesh is too large for 32-bit rings");
+    ring_.reserve(2 * total);  // refinement appends rings (address space only until written)
     ring_.resize(total);
     for (std::uint32_t v = 0; v < nv; ++v) {
       std::uint32_t* out = ring_.data() + ring_span_[v].begin;
@@ -506,6 +510,18 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   t0 = Clock::now();
   report_progress(options.progress, "dense mesh", 0.0);
   TriangleMesh dense = TriangleMesh::from_soup(spatially_sorted(rdt.triangulation));
+  {
+    // Room for the uniform steps and twice as much for cluster refinement (which grew M_d by
+    // 17-70 % on the data meshes): address space only until written, and no reallocation,
+    // copy and page faults of the halfedge arrays in the middle of the decimation.
+    std::size_t v = dense.n_vertices(), e = dense.n_edges(), f = dense.n_faces();
+    for (int step = 0; step < options.dense_subdivisions; ++step) {
+      v += f;
+      e += 3 * f;
+      f *= 3;
+    }
+    dense.reserve(2 * v, 2 * e, 2 * f);
+  }
   for (int step = 0; step < options.dense_subdivisions; ++step) (void)sqrt3_subdivide(dense);
   stats.dense_vertices = dense.n_vertices();
   stats.dense_triangles = dense.n_faces();
@@ -579,8 +595,8 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     for (const auto& e : hole) {
       const std::uint32_t pl = e.first;
       std::vector<Tri> kept;
-      for (std::uint32_t id : current.incident(pl)) {
-        const Tri& t = mt.triangles[id].vertices;
+      for (const Combination::Entry& entry : current.incident(pl)) {
+        const Tri& t = entry.t;
         if (t[0] != w && t[1] != w && t[2] != w) kept.push_back(t);
       }
       if (!topological_disk_property(pl, kept, added)) return Verdict::topology;
@@ -599,7 +615,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
       if (t[0] == w || t[1] == w || t[2] == w) star_d.push_back(t);
     }
     std::vector<Tri> star_c;
-    for (std::uint32_t id : current.incident(w)) star_c.push_back(mt.triangles[id].vertices);
+    for (const Combination::Entry& e : current.incident(w)) star_c.push_back(e.t);
     std::sort(star_c.begin(), star_c.end());
 
     if (star_d != star_c || star_c.empty()) {
@@ -638,7 +654,8 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     // graded prefix is at most P_{w} = {p_0..p_{w-1}} and its Hausdorff bound is that
     // prefix's covering radius, the beta recorded with p_{w-1}.
     mt.nodes.push_back({w, s.level, s.alpha, s.beta, samples[w - 1].beta});
-    const std::vector<std::uint32_t> star_ids = current.incident(w);
+    std::vector<std::uint32_t> star_ids;
+    for (const Combination::Entry& e : current.incident(w)) star_ids.push_back(e.id);
     for (std::uint32_t id : star_ids) current.remove(mt, id, node);
     for (const Tri& t : added) current.add(mt, t, node);
     ++stats.removed;
