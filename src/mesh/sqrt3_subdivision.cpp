@@ -13,8 +13,9 @@ namespace {
 
 // Splits `faces` (all distinct and in range), then flips the old edges with both sides in
 // `faces`. `refined(f)` says whether old face f is in `faces`.
+// `all`: `faces` is every face of the mesh.
 template <class Refined>
-Sqrt3Result refine_faces(TriangleMesh& mesh, const std::vector<Face>& faces, const Refined& refined,
+Sqrt3Result refine_faces(TriangleMesh& mesh, const std::vector<Face>& faces, const Refined& refined, bool all,
                          bool record_parents) {
   const std::uint32_t old_vertices = mesh.n_vertices();
 
@@ -23,14 +24,21 @@ Sqrt3Result refine_faces(TriangleMesh& mesh, const std::vector<Face>& faces, con
   // Only the edges of the refined faces are candidates (each seen from its lower face),
   // so a local step costs O(r), not O(E).
   std::vector<Edge> to_flip;
-  for (Face f : faces) {
-    Halfedge h = mesh.halfedge(f);
-    for (int i = 0; i < 3; ++i, h = mesh.next(h)) {
-      const Face g = mesh.face(TriangleMesh::opposite(h));
-      if (g.is_valid() && f < g && refined(g)) to_flip.push_back(TriangleMesh::edge(h));
+  if (all) {  // every interior edge, already in index order
+    to_flip.reserve(mesh.n_edges());
+    for (Edge e : mesh.edges()) {
+      if (!mesh.is_boundary(e)) to_flip.push_back(e);
     }
+  } else {
+    for (Face f : faces) {
+      Halfedge h = mesh.halfedge(f);
+      for (int i = 0; i < 3; ++i, h = mesh.next(h)) {
+        const Face g = mesh.face(TriangleMesh::opposite(h));
+        if (g.is_valid() && f < g && refined(g)) to_flip.push_back(TriangleMesh::edge(h));
+      }
+    }
+    std::sort(to_flip.begin(), to_flip.end());
   }
-  std::sort(to_flip.begin(), to_flip.end());
 
   Sqrt3Result result;
   result.new_vertices.reserve(faces.size());
@@ -75,7 +83,7 @@ Sqrt3Result sqrt3_subdivide(TriangleMesh& mesh) {
   std::vector<Face> faces;
   faces.reserve(mesh.n_faces());
   for (Face f : mesh.faces()) faces.push_back(f);
-  return refine_faces(mesh, faces, [](Face) { return true; }, true);
+  return refine_faces(mesh, faces, [](Face) { return true; }, /*all=*/true, true);
 }
 
 Sqrt3Result sqrt3_refine(TriangleMesh& mesh, const std::vector<Face>& faces, bool record_parents) {
@@ -96,7 +104,7 @@ Sqrt3Result sqrt3_refine(TriangleMesh& mesh, const std::vector<Face>& faces, boo
     }
   }
   const auto refined = [&](Face g) { return std::binary_search(sorted.begin(), sorted.end(), g); };
-  return refine_faces(mesh, faces, refined, record_parents);
+  return refine_faces(mesh, faces, refined, /*all=*/false, record_parents);
 }
 
 }  // namespace hpdsmt

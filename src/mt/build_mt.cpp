@@ -243,7 +243,11 @@ class Clustering {
   struct Seed {
     double d;  // squared Euclidean distance to the proxy (same order as the distance)
     std::uint32_t vertex, proxy;
-    bool operator>(const Seed& o) const { return std::tie(d, vertex, proxy) > std::tie(o.d, o.vertex, o.proxy); }
+    bool operator>(const Seed& o) const {  // lexicographic on (d, vertex, proxy), spelled out for the hot heap
+      if (d != o.d) return d > o.d;
+      if (vertex != o.vertex) return vertex > o.vertex;
+      return proxy > o.proxy;
+    }
   };
   struct RingSpan {
     std::uint32_t begin, size;
@@ -341,7 +345,7 @@ class Clustering {
     if (best_.size() < label_.size()) best_.resize(label_.size(), {inf, none});
     const auto offer = [&](const Seed& s) {
       auto& b = best_[s.vertex];
-      if (std::tie(b.first, b.second) <= std::tie(s.d, s.proxy)) return;
+      if (b.first < s.d || (b.first == s.d && b.second <= s.proxy)) return;  // (b.first, b.second) <= (s.d, s.proxy)
       b = {s.d, s.proxy};
       queue.push(s);
     };
