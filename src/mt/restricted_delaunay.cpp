@@ -2,6 +2,7 @@
 #include "hpdsmt/mt/restricted_delaunay.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/parallel_for.h>
 
 #include <CGAL/AABB_traits.h>
@@ -78,28 +79,35 @@ RestrictedDelaunayResult restricted_delaunay(const TriangleMesh& surface, const 
 
   RestrictedDelaunayResult result;
   result.triangulation.points = points;
-  result.surface_euler_characteristic = analyze_topology(surface.to_soup()).euler_characteristic;
 
-  const std::vector<std::uint32_t> sites_index = distinct_points(points, result.duplicate_points);
+  // The surface's Euler characteristic and its AABB tree do not depend on the points: they
+  // are built on another core while CGAL inserts the points (serially).
+  SurfaceTriangles triangles;  // in face order, so a primitive's offset is its Face index
+  AabbTree tree;
   Delaunay dt;
-  if (sites_index.size() >= 4) {
-    std::vector<std::pair<Point, std::uint32_t>> sites;
-    sites.reserve(sites_index.size());
-    for (const std::uint32_t i : sites_index) sites.emplace_back(to_point(points[i]), i);
-    dt.insert(sites.begin(), sites.end());  // spatially sorted with a fixed seed
-  }
+  tbb::parallel_invoke(
+      [&] {
+        result.surface_euler_characteristic = analyze_topology(surface.to_soup()).euler_characteristic;
+        triangles.reserve(surface.n_faces());
+        for (const Face f : surface.faces()) {
+          const auto [a, b, c] = surface.vertices(f);
+          triangles.emplace_back(to_point(surface.position(a)), to_point(surface.position(b)),
+                                 to_point(surface.position(c)));
+        }
+        tree.insert(triangles.begin(), triangles.end());
+        tree.build();
+      },
+      [&] {
+        const std::vector<std::uint32_t> sites_index = distinct_points(points, result.duplicate_points);
+        if (sites_index.size() >= 4) {
+          std::vector<std::pair<Point, std::uint32_t>> sites;
+          sites.reserve(sites_index.size());
+          for (const std::uint32_t i : sites_index) sites.emplace_back(to_point(points[i]), i);
+          dt.insert(sites.begin(), sites.end());  // spatially sorted with a fixed seed
+        }
+      });
 
   if (dt.dimension() == 3) {
-    // The surface triangles, in face order, so a primitive's offset is its Face index.
-    SurfaceTriangles triangles;
-    triangles.reserve(surface.n_faces());
-    for (const Face f : surface.faces()) {
-      const auto [a, b, c] = surface.vertices(f);
-      triangles.emplace_back(to_point(surface.position(a)), to_point(surface.position(b)),
-                             to_point(surface.position(c)));
-    }
-    AabbTree tree(triangles.begin(), triangles.end());
-    tree.build();
 
     // Voronoi vertices: one circumcenter per finite cell.
     const ToExact to_exact;
