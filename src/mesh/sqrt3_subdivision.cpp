@@ -43,7 +43,12 @@ Sqrt3Result refine_faces(TriangleMesh& mesh, const std::vector<Face>& faces, con
   Sqrt3Result result;
   result.new_vertices.reserve(faces.size());
   result.vertex_face = faces;
-  for (Face f : faces) result.new_vertices.push_back(mesh.split(f, face_centroid(mesh, f)));
+  if (all) {
+    mesh.split_all_faces();
+    for (std::uint32_t i = 0; i < faces.size(); ++i) result.new_vertices.emplace_back(old_vertices + i);
+  } else {
+    for (Face f : faces) result.new_vertices.push_back(mesh.split(f, face_centroid(mesh, f)));
+  }
 
   // Split keeps the old edges' indices and appends the new ones, and flip keeps them too.
   for (Edge e : to_flip) {

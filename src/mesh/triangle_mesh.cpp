@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hpdsmt/mesh/triangle_mesh.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <sstream>
 #include <tuple>
@@ -362,6 +365,72 @@ Vertex TriangleMesh::split(Face f, const Vec3& p) {
   face_halfedge_[f.idx] = h0;
   vertex_halfedge_[v.idx] = ta;
   return v;
+}
+
+void TriangleMesh::split_all_faces() {
+  const std::uint32_t nv = n_vertices();
+  const std::uint32_t nh = n_halfedges();
+  const std::uint32_t nf = n_faces();
+  if (std::size_t{nv} + nf >= Vertex::invalid_index || std::size_t{nh} + 6 * std::size_t{nf} >= Halfedge::invalid_index) {
+    throw TopologyError("split_all_faces: mesh too large for 32-bit handles");
+  }
+  points_.resize(nv + nf);
+  vertex_halfedge_.resize(nv + nf);
+  to_vertex_.resize(nh + 6 * nf);
+  next_.resize(nh + 6 * nf);
+  prev_.resize(nh + 6 * nf);
+  face_.resize(nh + 6 * nf);
+  face_halfedge_.resize(3 * nf);
+  // Face i touches only its own halfedges, its new ones and its new vertex, all at indices
+  // fixed by i: the same writes as split(Face(i), centroid) for i = 0, 1, ... in turn.
+  tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, nf, 4096), [&](const tbb::blocked_range<std::uint32_t>& r) {
+    for (std::uint32_t i = r.begin(); i != r.end(); ++i) {
+      const Face f(i);
+      const Halfedge h0 = halfedge(f);  // a -> b
+      const Halfedge h1 = next(h0);     // b -> c
+      const Halfedge h2 = next(h1);     // c -> a
+      const Vertex a = from_vertex(h0);
+      const Vertex b = to_vertex(h0);
+      const Vertex c = to_vertex(h1);
+      const Vertex v(nv + i);
+      points_[v.idx] = (position(a) + position(b) + position(c)) / 3.0;  // face_centroid
+      const Halfedge ta(nh + 6 * i);  // v -> a, then v -> b and v -> c (new_edge's order)
+      const Halfedge tb(nh + 6 * i + 2);
+      const Halfedge tc(nh + 6 * i + 4);
+      const Halfedge fa = opposite(ta);
+      const Halfedge fb = opposite(tb);
+      const Halfedge fc = opposite(tc);
+      to_vertex_[ta.idx] = a;
+      to_vertex_[fa.idx] = v;
+      to_vertex_[tb.idx] = b;
+      to_vertex_[fb.idx] = v;
+      to_vertex_[tc.idx] = c;
+      to_vertex_[fc.idx] = v;
+      const Face f1(nf + 2 * i);
+      const Face f2(nf + 2 * i + 1);
+      face_halfedge_[f1.idx] = h1;
+      face_halfedge_[f2.idx] = h2;
+      link(h0, fb);
+      link(fb, ta);
+      link(ta, h0);
+      face_[fb.idx] = f;
+      face_[ta.idx] = f;
+      link(h1, fc);
+      link(fc, tb);
+      link(tb, h1);
+      face_[h1.idx] = f1;
+      face_[fc.idx] = f1;
+      face_[tb.idx] = f1;
+      link(h2, fa);
+      link(fa, tc);
+      link(tc, h2);
+      face_[h2.idx] = f2;
+      face_[fa.idx] = f2;
+      face_[tc.idx] = f2;
+      face_halfedge_[f.idx] = h0;
+      vertex_halfedge_[v.idx] = ta;
+    }
+  });
 }
 
 Vertex TriangleMesh::split(Edge e, const Vec3& p) {

@@ -173,6 +173,10 @@ class TriangleMesh {
   /// Splits face f 1-to-3 at a new vertex placed at p. Returns the new vertex.
   /// Face f is reused for the triangle containing halfedge(f); two faces are appended.
   Vertex split(Face f, const Vec3& p);
+  /// Splits every face at its centroid, with the result (indices included) of
+  /// split(Face(i), face_centroid(*this, Face(i))) for i = 0 .. n_faces() - 1 in turn; in
+  /// parallel. The uniform step of sqrt3 subdivision.
+  void split_all_faces();
   /// Splits edge e at a new vertex at p: each incident triangle becomes two.
   Vertex split(Edge e, const Vec3& p);
 
