@@ -232,6 +232,33 @@ TEST(TriangleMesh, FromSoupRefusesNonManifoldInput) {
   }
 }
 
+TEST(TriangleMesh, SplitAllFacesMatchesSplittingInTurn) {
+  TriangleSoup open = icosphere(2);
+  open.triangles.resize(open.triangles.size() - 7);  // a boundary too
+  for (const TriangleSoup& soup : {torus(2.0, 0.6, 24, 12), open}) {
+    TriangleMesh one_by_one = TriangleMesh::from_soup(soup);
+    TriangleMesh all = one_by_one;
+    const std::uint32_t nf = one_by_one.n_faces();
+    for (std::uint32_t f = 0; f < nf; ++f) one_by_one.split(Face(f), face_centroid(one_by_one, Face(f)));
+    all.split_all_faces();
+    EXPECT_EQ(all.check_invariants(), "");
+    ASSERT_EQ(all.n_vertices(), one_by_one.n_vertices());
+    ASSERT_EQ(all.n_halfedges(), one_by_one.n_halfedges());
+    ASSERT_EQ(all.n_faces(), one_by_one.n_faces());
+    for (Vertex v : all.vertices()) {
+      EXPECT_EQ(all.position(v), one_by_one.position(v));
+      EXPECT_EQ(all.halfedge(v), one_by_one.halfedge(v));
+    }
+    for (Halfedge h : all.halfedges()) {
+      EXPECT_EQ(all.to_vertex(h), one_by_one.to_vertex(h));
+      EXPECT_EQ(all.next(h), one_by_one.next(h));
+      EXPECT_EQ(all.prev(h), one_by_one.prev(h));
+      EXPECT_EQ(all.face(h), one_by_one.face(h));
+    }
+    for (Face f : all.faces()) EXPECT_EQ(all.halfedge(f), one_by_one.halfedge(f));
+  }
+}
+
 TEST(TriangleMesh, PermuteVerticesKeepsTheSurface) {
   TriangleMesh mesh = TriangleMesh::from_soup(torus(2.0, 0.5, 12, 8));
   const TriangleSoup before = mesh.to_soup();
