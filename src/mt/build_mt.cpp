@@ -169,20 +169,48 @@ class Clustering {
   /// are exact: growth appends the vertices it assigns and restore() takes them back.
   [[nodiscard]] const std::vector<std::uint32_t>& members(std::uint32_t p) const { return members_[p]; }
 
+  /// St(p, D): the Delaunay triangles at p read from the faces around V_p (Fig. 7), sorted.
+  /// The same pass notes the seeds that remove(p) starts from, while the clusters stay as
+  /// they are.
+  std::vector<Tri> star(std::uint32_t p) {
+    std::vector<Tri> out;
+    seeds_.clear();
+    for (std::uint32_t v : members_[p]) {
+      const std::span<const std::uint32_t> r = ring(v);
+      if (r.empty()) continue;
+      const Vec3& x = dense_.position(Vertex(v));
+      std::uint32_t la = label_[r.back()];
+      for (std::uint32_t b : r) {
+        // The face (v, a, b), a the neighbour before b in the rotation; v is in V_p.
+        const std::uint32_t lb = label_[b];
+        if (lb != p) seeds_.push_back({squared_distance(proxy_position_[lb], x), v, lb});
+        if (la != p && lb != p && la != lb) out.push_back(canonical({p, la, lb}));
+        la = lb;
+      }
+    }
+    seeds_of_ = p;
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+
   /// Removes proxy p: its vertices go to the neighbouring clusters by region growing.
   /// Returns the vertices that changed (the old V_p).
   std::vector<std::uint32_t> remove(std::uint32_t p) {
     std::vector<std::uint32_t> moved = std::move(members_[p]);
     members_[p].clear();
-    for (std::uint32_t v : moved) label_[v] = none;
-    seeds_.clear();
-    for (std::uint32_t v : moved) {
-      const Vec3& x = dense_.position(Vertex(v));
-      for (std::uint32_t u : ring(v)) {
-        const std::uint32_t l = label_[u];
-        if (l != none) seeds_.push_back({squared_distance(proxy_position_[l], x), v, l});
+    if (seeds_of_ != p) {  // the seeds star(p) noted, unless the clusters changed since
+      seeds_.clear();
+      for (std::uint32_t v : moved) {
+        const Vec3& x = dense_.position(Vertex(v));
+        for (std::uint32_t u : ring(v)) {
+          const std::uint32_t l = label_[u];
+          if (l != p) seeds_.push_back({squared_distance(proxy_position_[l], x), v, l});
+        }
       }
     }
+    seeds_of_ = none;
+    for (std::uint32_t v : moved) label_[v] = none;
     assigned_.clear();
     grow(seeds_, queue_, /*record=*/true);
     return moved;
@@ -191,6 +219,7 @@ class Clustering {
   /// Undoes remove(p): the vertices it returned go back to p, and the member lists of the
   /// clusters that took them drop them again (growth only appended to them).
   void restore(std::uint32_t p, const std::vector<std::uint32_t>& moved) {
+    seeds_of_ = none;
     for (auto it = assigned_.rbegin(); it != assigned_.rend(); ++it) members_[*it].pop_back();
     assigned_.clear();
     for (std::uint32_t v : moved) label_[v] = p;
@@ -205,6 +234,7 @@ class Clustering {
   /// so C and D stay in step; only the D_{w-1} read after removing p gets the finer mesh.
   /// Returns the number of faces refined.
   std::size_t refine(std::uint32_t p) {
+    seeds_of_ = none;
     if (face_mark_.size() < dense_.n_faces()) face_mark_.resize(dense_.n_faces(), 0);
     if (vertex_mark_.size() < dense_.n_vertices()) vertex_mark_.resize(dense_.n_vertices(), 0);
     ++stamp_;
@@ -382,7 +412,8 @@ class Clustering {
   std::vector<std::uint32_t> assigned_;  // the proxy of each vertex the last growth assigned, in order
   std::vector<std::uint32_t> face_mark_, vertex_mark_;
   std::uint32_t stamp_ = 0;
-  std::vector<Seed> seeds_;  // reused by remove()
+  std::vector<Seed> seeds_;         // the seeds of remove(), reused
+  std::uint32_t seeds_of_ = none;  // the proxy whose removal seeds_ holds (noted by star())
   SeedQueue queue_{/*binned=*/false};  // reused by the growths of remove()
   std::vector<std::pair<double, std::uint32_t>> best_;  // best pending seed per unlabelled vertex
 };
@@ -614,10 +645,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   for (std::uint32_t w = n - 1; w >= 1; --w) {
     if ((n - 1 - w) % 256 == 0) report_progress(options.progress, "decimation", static_cast<double>(n - 1 - w) / n);
     // St(p_w, D_w), read before the clusters change.
-    std::vector<Tri> star_d;
-    for (const Tri& t : delaunay_triangles_near(clusters, clusters.members(w))) {
-      if (t[0] == w || t[1] == w || t[2] == w) star_d.push_back(t);
-    }
+    const std::vector<Tri> star_d = clusters.star(w);
     std::vector<Tri> star_c;
     for (const Combination::Entry& e : current.incident(w)) star_c.push_back(e.t);
     std::sort(star_c.begin(), star_c.end());
