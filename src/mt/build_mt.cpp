@@ -580,9 +580,22 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   Combination current(n);
   std::vector<Tri> initial;
   {
-    std::vector<std::uint32_t> all(clusters.mesh().n_vertices());
-    for (std::uint32_t v = 0; v < all.size(); ++v) all[v] = v;
-    initial = delaunay_triangles_near(clusters, all);
+    // delaunay_triangles_near over every vertex, with each dense face read once (from its
+    // smallest vertex) rather than from all three: the same set, a third of the sort.
+    for (std::uint32_t v = 0; v < clusters.mesh().n_vertices(); ++v) {
+      const std::span<const std::uint32_t> ring = clusters.ring(v);
+      if (ring.empty()) continue;
+      const std::uint32_t lv = clusters.label(v);
+      std::uint32_t a = ring.back();
+      for (std::uint32_t b : ring) {
+        const std::uint32_t la = clusters.label(a);
+        const std::uint32_t lb = clusters.label(b);
+        if (v < a && v < b && lv != la && la != lb && lv != lb) initial.push_back(canonical({lv, la, lb}));
+        a = b;
+      }
+    }
+    std::sort(initial.begin(), initial.end());
+    initial.erase(std::unique(initial.begin(), initial.end()), initial.end());
     TriangleSoup dh;
     dh.points = points;
     for (const Tri& t : initial) dh.triangles.push_back(t);
