@@ -88,7 +88,8 @@ Sqrt3Result sqrt3_subdivide(TriangleMesh& mesh) {
   std::vector<Face> faces;
   faces.reserve(mesh.n_faces());
   for (Face f : mesh.faces()) faces.push_back(f);
-  return refine_faces(mesh, faces, [](Face) { return true; }, /*all=*/true, true);
+  const auto every_face = [](Face) { return true; };
+  return refine_faces(mesh, faces, every_face, /*all=*/true, true);
 }
 
 Sqrt3Result sqrt3_refine(TriangleMesh& mesh, const std::vector<Face>& faces, bool record_parents) {
@@ -101,10 +102,12 @@ Sqrt3Result sqrt3_refine(TriangleMesh& mesh, const std::vector<Face>& faces, boo
     std::vector<bool> seen(mesh.n_faces(), false);
     for (Face f : faces) {
       if (!f.is_valid() || f.idx >= mesh.n_faces()) {
-        throw InvalidArgument("sqrt3_refine: face " + std::to_string(f.idx) + " is out of range (the mesh has " +
-                              std::to_string(mesh.n_faces()) + " faces)");
+        throw InvalidArgument("sqrt3_refine: face " + std::to_string(f.idx) +
+                              " is out of range (the mesh has " + std::to_string(mesh.n_faces()) + " faces)");
       }
-      if (seen[f.idx]) throw InvalidArgument("sqrt3_refine: face " + std::to_string(f.idx) + " is listed twice");
+      if (seen[f.idx]) {
+        throw InvalidArgument("sqrt3_refine: face " + std::to_string(f.idx) + " is listed twice");
+      }
       seen[f.idx] = true;
     }
   }

@@ -371,7 +371,8 @@ void TriangleMesh::split_all_faces() {
   const std::uint32_t nv = n_vertices();
   const std::uint32_t nh = n_halfedges();
   const std::uint32_t nf = n_faces();
-  if (std::size_t{nv} + nf >= Vertex::invalid_index || std::size_t{nh} + 6 * std::size_t{nf} >= Halfedge::invalid_index) {
+  if (std::size_t{nv} + nf >= Vertex::invalid_index ||
+      std::size_t{nh} + 6 * std::size_t{nf} >= Halfedge::invalid_index) {
     throw TopologyError("split_all_faces: mesh too large for 32-bit handles");
   }
   points_.resize(nv + nf);
@@ -383,7 +384,7 @@ void TriangleMesh::split_all_faces() {
   face_halfedge_.resize(3 * nf);
   // Face i touches only its own halfedges, its new ones and its new vertex, all at indices
   // fixed by i: the same writes as split(Face(i), centroid) for i = 0, 1, ... in turn.
-  tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, nf, 4096), [&](const tbb::blocked_range<std::uint32_t>& r) {
+  const auto split_range = [&](const tbb::blocked_range<std::uint32_t>& r) {
     for (std::uint32_t i = r.begin(); i != r.end(); ++i) {
       const Face f(i);
       const Halfedge h0 = halfedge(f);  // a -> b
@@ -430,7 +431,8 @@ void TriangleMesh::split_all_faces() {
       face_halfedge_[f.idx] = h0;
       vertex_halfedge_[v.idx] = ta;
     }
-  });
+  };
+  tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, nf, 4096), split_range);
 }
 
 Vertex TriangleMesh::split(Edge e, const Vec3& p) {

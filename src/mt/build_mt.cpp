@@ -273,7 +273,8 @@ class Clustering {
   struct Seed {
     double d;  // squared Euclidean distance to the proxy (same order as the distance)
     std::uint32_t vertex, proxy;
-    bool operator>(const Seed& o) const {  // lexicographic on (d, vertex, proxy), spelled out for the hot heap
+    // Lexicographic on (d, vertex, proxy), spelled out for the hot heap.
+    bool operator>(const Seed& o) const {
       if (d != o.d) return d > o.d;
       if (vertex != o.vertex) return vertex > o.vertex;
       return proxy > o.proxy;
@@ -329,13 +330,15 @@ class Clustering {
     }
 
    private:
-    static std::uint64_t bin(double d) { return std::bit_cast<std::uint64_t>(d) >> 44U; }  // 256 bins per octave
+    // 256 bins per octave.
+    static std::uint64_t bin(double d) { return std::bit_cast<std::uint64_t>(d) >> 44U; }
     static constexpr std::uint64_t bin_margin = 4 * 256;  // room below the first bin for seeds pushed later
     static constexpr std::greater<> later{};
     bool binned_;
     std::vector<Seed> heap_;
     std::vector<std::vector<Seed>> bins_;  // bins_[i]: the seeds of bin base_ + i, unordered
-    std::uint64_t base_ = 0, lowest_ = 0;  // lowest_: the bin of the heap (every seed of heap_ is at or below it)
+    std::uint64_t base_ = 0;
+    std::uint64_t lowest_ = 0;  // the bin of the heap: every seed of heap_ is at or below it
     std::size_t binned_count_ = 0;
   };
 
@@ -375,7 +378,8 @@ class Clustering {
     if (best_.size() < label_.size()) best_.resize(label_.size(), {inf, none});
     const auto offer = [&](const Seed& s) {
       auto& b = best_[s.vertex];
-      if (b.first < s.d || (b.first == s.d && b.second <= s.proxy)) return;  // (b.first, b.second) <= (s.d, s.proxy)
+      // (b.first, b.second) <= (s.d, s.proxy): the pending seed pops first.
+      if (b.first < s.d || (b.first == s.d && b.second <= s.proxy)) return;
       b = {s.d, s.proxy};
       queue.push(s);
     };
@@ -412,8 +416,8 @@ class Clustering {
   std::vector<std::uint32_t> assigned_;  // the proxy of each vertex the last growth assigned, in order
   std::vector<std::uint32_t> face_mark_, vertex_mark_;
   std::uint32_t stamp_ = 0;
-  std::vector<Seed> seeds_;         // the seeds of remove(), reused
-  std::uint32_t seeds_of_ = none;  // the proxy whose removal seeds_ holds (noted by star())
+  std::vector<Seed> seeds_;            // the seeds of remove(), reused
+  std::uint32_t seeds_of_ = none;      // the proxy whose removal seeds_ holds (noted by star())
   SeedQueue queue_{/*binned=*/false};  // reused by the growths of remove()
   std::vector<std::pair<double, std::uint32_t>> best_;  // best pending seed per unlabelled vertex
 };

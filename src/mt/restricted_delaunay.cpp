@@ -2,8 +2,8 @@
 #include "hpdsmt/mt/restricted_delaunay.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_invoke.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
@@ -108,7 +108,6 @@ RestrictedDelaunayResult restricted_delaunay(const TriangleMesh& surface, const 
       });
 
   if (dt.dimension() == 3) {
-
     // Voronoi vertices: one circumcenter per finite cell.
     const ToExact to_exact;
     std::vector<Vec3> centers;
