@@ -12,9 +12,11 @@ namespace hpdsmt {
 namespace {
 
 // Splits `faces` (all distinct and in range), then flips the old edges with both sides in
-// `faces`. `refined[f]` says whether old face f is in `faces`.
-Sqrt3Result refine_faces(TriangleMesh& mesh, const std::vector<Face>& faces,
-                         const std::vector<bool>& refined, bool record_parents) {
+// `faces`. `refined(f)` says whether old face f is in `faces`.
+// `all`: `faces` is every face of the mesh.
+template <class Refined>
+Sqrt3Result refine_faces(TriangleMesh& mesh, const std::vector<Face>& faces, const Refined& refined, bool all,
+                         bool record_parents) {
   const std::uint32_t old_vertices = mesh.n_vertices();
 
   // Decide the flips before splitting: split reuses a face's index for only one of its thirds,
@@ -22,19 +24,31 @@ Sqrt3Result refine_faces(TriangleMesh& mesh, const std::vector<Face>& faces,
   // Only the edges of the refined faces are candidates (each seen from its lower face),
   // so a local step costs O(r), not O(E).
   std::vector<Edge> to_flip;
-  for (Face f : faces) {
-    Halfedge h = mesh.halfedge(f);
-    for (int i = 0; i < 3; ++i, h = mesh.next(h)) {
-      const Face g = mesh.face(TriangleMesh::opposite(h));
-      if (g.is_valid() && refined[g.idx] && f < g) to_flip.push_back(TriangleMesh::edge(h));
+  if (all) {  // every interior edge, already in index order
+    to_flip.reserve(mesh.n_edges());
+    for (Edge e : mesh.edges()) {
+      if (!mesh.is_boundary(e)) to_flip.push_back(e);
     }
+  } else {
+    for (Face f : faces) {
+      Halfedge h = mesh.halfedge(f);
+      for (int i = 0; i < 3; ++i, h = mesh.next(h)) {
+        const Face g = mesh.face(TriangleMesh::opposite(h));
+        if (g.is_valid() && f < g && refined(g)) to_flip.push_back(TriangleMesh::edge(h));
+      }
+    }
+    std::sort(to_flip.begin(), to_flip.end());
   }
-  std::sort(to_flip.begin(), to_flip.end());
 
   Sqrt3Result result;
   result.new_vertices.reserve(faces.size());
   result.vertex_face = faces;
-  for (Face f : faces) result.new_vertices.push_back(mesh.split(f, face_centroid(mesh, f)));
+  if (all) {
+    mesh.split_all_faces();
+    for (std::uint32_t i = 0; i < faces.size(); ++i) result.new_vertices.emplace_back(old_vertices + i);
+  } else {
+    for (Face f : faces) result.new_vertices.push_back(mesh.split(f, face_centroid(mesh, f)));
+  }
 
   // Split keeps the old edges' indices and appends the new ones, and flip keeps them too.
   for (Edge e : to_flip) {
@@ -74,21 +88,31 @@ Sqrt3Result sqrt3_subdivide(TriangleMesh& mesh) {
   std::vector<Face> faces;
   faces.reserve(mesh.n_faces());
   for (Face f : mesh.faces()) faces.push_back(f);
-  const std::vector<bool> refined(mesh.n_faces(), true);
-  return refine_faces(mesh, faces, refined, true);
+  const auto every_face = [](Face) { return true; };
+  return refine_faces(mesh, faces, every_face, /*all=*/true, true);
 }
 
 Sqrt3Result sqrt3_refine(TriangleMesh& mesh, const std::vector<Face>& faces, bool record_parents) {
-  std::vector<bool> refined(mesh.n_faces(), false);
-  for (Face f : faces) {
-    if (!f.is_valid() || f.idx >= mesh.n_faces()) {
-      throw InvalidArgument("sqrt3_refine: face " + std::to_string(f.idx) + " is out of range (the mesh has " +
-                            std::to_string(mesh.n_faces()) + " faces)");
+  // Membership by binary search in a sorted copy: a patch is small, the mesh is not.
+  std::vector<Face> sorted = faces;
+  std::sort(sorted.begin(), sorted.end());
+  const bool bad = (!sorted.empty() && (!sorted.back().is_valid() || sorted.back().idx >= mesh.n_faces())) ||
+                   std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end();
+  if (bad) {  // name the first bad entry in the given order
+    std::vector<bool> seen(mesh.n_faces(), false);
+    for (Face f : faces) {
+      if (!f.is_valid() || f.idx >= mesh.n_faces()) {
+        throw InvalidArgument("sqrt3_refine: face " + std::to_string(f.idx) +
+                              " is out of range (the mesh has " + std::to_string(mesh.n_faces()) + " faces)");
+      }
+      if (seen[f.idx]) {
+        throw InvalidArgument("sqrt3_refine: face " + std::to_string(f.idx) + " is listed twice");
+      }
+      seen[f.idx] = true;
     }
-    if (refined[f.idx]) throw InvalidArgument("sqrt3_refine: face " + std::to_string(f.idx) + " is listed twice");
-    refined[f.idx] = true;
   }
-  return refine_faces(mesh, faces, refined, record_parents);
+  const auto refined = [&](Face g) { return std::binary_search(sorted.begin(), sorted.end(), g); };
+  return refine_faces(mesh, faces, refined, /*all=*/false, record_parents);
 }
 
 }  // namespace hpdsmt

@@ -2,13 +2,14 @@
 #include "hpdsmt/mt/build_mt.h"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <limits>
 #include <map>
 #include <queue>
+#include <span>
 #include <sstream>
 #include <tuple>
-#include <unordered_map>
 
 #include "hpdsmt/mesh/exceptions.h"
 #include "hpdsmt/mesh/sqrt3_subdivision.h"
@@ -36,39 +37,43 @@ Tri canonical(Tri t) {
   return t;
 }
 
-std::uint64_t key(const Tri& t) {
-  return (static_cast<std::uint64_t>(t[0]) << 42) | (static_cast<std::uint64_t>(t[1]) << 21) | t[2];
-}
-
-// The current combination C: alive triangles, their lookup and per-sample incidence.
+// The current combination C: each alive triangle (canonical) listed at its three vertices
+// with its MT index. Stars are short, so a lookup scans the list of the triangle's first
+// (smallest) vertex, which holds the vertices too: no hash map, no indirection.
 class Combination {
  public:
+  struct Entry {
+    std::uint32_t id;
+    Tri t;
+  };
+
   explicit Combination(std::size_t n_samples) : incident_(n_samples) {}
 
   std::uint32_t add(MultiTriangulation& mt, const Tri& t, std::uint32_t creator) {
     const auto id = static_cast<std::uint32_t>(mt.triangles.size());
     mt.triangles.push_back({t, creator, none});
-    alive_.emplace(key(t), id);
-    for (std::uint32_t v : t) incident_[v].push_back(id);
+    for (std::uint32_t v : t) incident_[v].push_back({id, t});
     return id;
   }
 
   void remove(MultiTriangulation& mt, std::uint32_t id, std::uint32_t destroyer) {
     MtTriangle& tri = mt.triangles[id];
     tri.destroyer = destroyer;
-    alive_.erase(key(tri.vertices));
     for (std::uint32_t v : tri.vertices) {
       auto& list = incident_[v];
-      list.erase(std::find(list.begin(), list.end(), id));
+      list.erase(std::find_if(list.begin(), list.end(), [&](const Entry& e) { return e.id == id; }));
     }
   }
 
-  [[nodiscard]] bool contains(const Tri& t) const { return alive_.count(key(t)) != 0; }
-  [[nodiscard]] const std::vector<std::uint32_t>& incident(std::uint32_t v) const { return incident_[v]; }
+  /// Whether the canonical triangle t is alive.
+  [[nodiscard]] bool contains(const Tri& t) const {
+    const auto& list = incident_[t[0]];
+    return std::any_of(list.begin(), list.end(), [&](const Entry& e) { return e.t == t; });
+  }
+  [[nodiscard]] const std::vector<Entry>& incident(std::uint32_t v) const { return incident_[v]; }
 
  private:
-  std::unordered_map<std::uint64_t, std::uint32_t> alive_;  // lookups only: never iterated
-  std::vector<std::vector<std::uint32_t>> incident_;
+  std::vector<std::vector<Entry>> incident_;
 };
 
 // Morton codes (21 bits per axis) of points in their bounding box.
@@ -134,47 +139,89 @@ class Clustering {
   /// proxy_vertex[p]: the dense vertex of proxy p (sample p).
   Clustering(TriangleMesh dense, const std::vector<std::uint32_t>& proxy_vertex)
       : dense_(std::move(dense)), label_(dense_.n_vertices(), none), members_(proxy_vertex.size()) {
+    build_rings();
     std::vector<Seed> seeds;
     proxy_position_.reserve(proxy_vertex.size());
     for (std::uint32_t p = 0; p < proxy_vertex.size(); ++p) {
       seeds.push_back({0.0, proxy_vertex[p], p});
       proxy_position_.push_back(dense_.position(Vertex(proxy_vertex[p])));
     }
-    grow(seeds);
+    SeedQueue queue(/*binned=*/true);
+    grow(seeds, queue, /*record=*/false);
+    // The member lists in one pass, in vertex order, rather than ~10^5 lists grown one
+    // vertex at a time in the growth's global order.
+    std::vector<std::uint32_t> size(members_.size(), 0);
+    for (std::uint32_t l : label_) ++size[l];
+    for (std::uint32_t p = 0; p < members_.size(); ++p) members_[p].reserve(size[p]);
+    for (std::uint32_t v = 0; v < label_.size(); ++v) members_[label_[v]].push_back(v);
   }
 
   [[nodiscard]] const TriangleMesh& mesh() const { return dense_; }
   [[nodiscard]] std::uint32_t label(std::uint32_t v) const { return label_[v]; }
+  /// The neighbours of dense vertex v in rotation order: the faces at v are
+  /// (v, ring[i], ring[i + 1]), cyclically (M_d is closed).
+  [[nodiscard]] std::span<const std::uint32_t> ring(std::uint32_t v) const {
+    const RingSpan r = ring_span_[v];
+    return {ring_.data() + r.begin, r.size};
+  }
 
-  /// V_p. Member lists are cleaned lazily: a vertex that moved away stays listed until read.
-  const std::vector<std::uint32_t>& members(std::uint32_t p) {
-    auto& list = members_[p];
-    list.erase(std::remove_if(list.begin(), list.end(), [&](std::uint32_t v) { return label_[v] != p; }),
-               list.end());
-    std::sort(list.begin(), list.end());
-    list.erase(std::unique(list.begin(), list.end()), list.end());
-    return list;
+  /// V_p, in no particular order (every reader sorts what it derives from it). The lists
+  /// are exact: growth appends the vertices it assigns and restore() takes them back.
+  [[nodiscard]] const std::vector<std::uint32_t>& members(std::uint32_t p) const { return members_[p]; }
+
+  /// St(p, D): the Delaunay triangles at p read from the faces around V_p (Fig. 7), sorted.
+  /// The same pass notes the seeds that remove(p) starts from, while the clusters stay as
+  /// they are.
+  std::vector<Tri> star(std::uint32_t p) {
+    std::vector<Tri> out;
+    seeds_.clear();
+    for (std::uint32_t v : members_[p]) {
+      const std::span<const std::uint32_t> r = ring(v);
+      if (r.empty()) continue;
+      const Vec3& x = dense_.position(Vertex(v));
+      std::uint32_t la = label_[r.back()];
+      for (std::uint32_t b : r) {
+        // The face (v, a, b), a the neighbour before b in the rotation; v is in V_p.
+        const std::uint32_t lb = label_[b];
+        if (lb != p) seeds_.push_back({squared_distance(proxy_position_[lb], x), v, lb});
+        if (la != p && lb != p && la != lb) out.push_back(canonical({p, la, lb}));
+        la = lb;
+      }
+    }
+    seeds_of_ = p;
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
   }
 
   /// Removes proxy p: its vertices go to the neighbouring clusters by region growing.
   /// Returns the vertices that changed (the old V_p).
   std::vector<std::uint32_t> remove(std::uint32_t p) {
-    std::vector<std::uint32_t> moved = members(p);
+    std::vector<std::uint32_t> moved = std::move(members_[p]);
     members_[p].clear();
-    for (std::uint32_t v : moved) label_[v] = none;
-    std::vector<Seed> seeds;
-    for (std::uint32_t v : moved) {
-      dense_.for_each_outgoing(Vertex(v), [&](Halfedge h) {
-        const std::uint32_t l = label_[dense_.to_vertex(h).idx];
-        if (l != none) seeds.push_back({squared_distance(proxy_position_[l], dense_.position(Vertex(v))), v, l});
-      });
+    if (seeds_of_ != p) {  // the seeds star(p) noted, unless the clusters changed since
+      seeds_.clear();
+      for (std::uint32_t v : moved) {
+        const Vec3& x = dense_.position(Vertex(v));
+        for (std::uint32_t u : ring(v)) {
+          const std::uint32_t l = label_[u];
+          if (l != p) seeds_.push_back({squared_distance(proxy_position_[l], x), v, l});
+        }
+      }
     }
-    grow(seeds);
+    seeds_of_ = none;
+    for (std::uint32_t v : moved) label_[v] = none;
+    assigned_.clear();
+    grow(seeds_, queue_, /*record=*/true);
     return moved;
   }
 
-  /// Undoes remove(p): the vertices it returned go back to p (the other lists clean lazily).
+  /// Undoes remove(p): the vertices it returned go back to p, and the member lists of the
+  /// clusters that took them drop them again (growth only appended to them).
   void restore(std::uint32_t p, const std::vector<std::uint32_t>& moved) {
+    seeds_of_ = none;
+    for (auto it = assigned_.rbegin(); it != assigned_.rend(); ++it) members_[*it].pop_back();
+    assigned_.clear();
     for (std::uint32_t v : moved) label_[v] = p;
     members_[p] = moved;
   }
@@ -187,21 +234,38 @@ class Clustering {
   /// so C and D stay in step; only the D_{w-1} read after removing p gets the finer mesh.
   /// Returns the number of faces refined.
   std::size_t refine(std::uint32_t p) {
+    seeds_of_ = none;
     if (face_mark_.size() < dense_.n_faces()) face_mark_.resize(dense_.n_faces(), 0);
+    if (vertex_mark_.size() < dense_.n_vertices()) vertex_mark_.resize(dense_.n_vertices(), 0);
     ++stamp_;
     std::vector<Face> patch;
+    std::vector<std::uint32_t> changed;  // the vertices of the patch: their rings change
     for (std::uint32_t v : members(p)) {
       dense_.for_each_outgoing(Vertex(v), [&](Halfedge h) {
         const Face f = dense_.face(h);
         if (!f.is_valid() || face_mark_[f.idx] == stamp_) return;
         face_mark_[f.idx] = stamp_;
         patch.push_back(f);
+        for (Vertex x : dense_.vertices(f)) {
+          if (vertex_mark_[x.idx] == stamp_) continue;
+          vertex_mark_[x.idx] = stamp_;
+          changed.push_back(x.idx);
+        }
       });
     }
     std::sort(patch.begin(), patch.end());
     const Sqrt3Result step = sqrt3_refine(dense_, patch, /*record_parents=*/false);
     label_.resize(dense_.n_vertices(), p);
-    for (Vertex v : step.new_vertices) members_[p].push_back(v.idx);
+    ring_span_.resize(dense_.n_vertices());
+    for (Vertex v : step.new_vertices) {
+      members_[p].push_back(v.idx);
+      changed.push_back(v.idx);
+    }
+    for (std::uint32_t v : changed) {
+      ring_span_[v] = {static_cast<std::uint32_t>(ring_.size()), 0};
+      dense_.for_each_outgoing(Vertex(v), [&](Halfedge h) { ring_.push_back(dense_.to_vertex(h).idx); });
+      ring_span_[v].size = static_cast<std::uint32_t>(ring_.size()) - ring_span_[v].begin;
+    }
     return patch.size();
   }
 
@@ -209,81 +273,191 @@ class Clustering {
   struct Seed {
     double d;  // squared Euclidean distance to the proxy (same order as the distance)
     std::uint32_t vertex, proxy;
-    bool operator>(const Seed& o) const { return std::tie(d, vertex, proxy) > std::tie(o.d, o.vertex, o.proxy); }
+    // Lexicographic on (d, vertex, proxy), spelled out for the hot heap.
+    bool operator>(const Seed& o) const {
+      if (d != o.d) return d > o.d;
+      if (vertex != o.vertex) return vertex > o.vertex;
+      return proxy > o.proxy;
+    }
   };
+  struct RingSpan {
+    std::uint32_t begin, size;
+  };
+
+  // The pending seeds of a growth, least first. A binary heap for the growths of a removal;
+  // for the initial growth (every proxy at once: a front of ~10^5 seeds that a heap walks
+  // through cache misses) the seeds are binned by the leading bits of their distance, which
+  // for doubles >= 0 order like the distance, and only the lowest bin is a heap. A seed at
+  // or below that bin is smaller than every seed of a higher bin, so the pops are exactly
+  // those of one heap over all seeds.
+  class SeedQueue {
+   public:
+    explicit SeedQueue(bool binned) : binned_(binned) {}
+    [[nodiscard]] bool empty() const { return heap_.empty() && binned_count_ == 0; }
+    void push(const Seed& s) {
+      const std::uint64_t b = bin(s.d);
+      if (!binned_ || empty()) {
+        lowest_ = b;
+      } else if (b > lowest_) {
+        if (bins_.empty()) base_ = std::max(lowest_ + 1, b > bin_margin ? b - bin_margin : 0);
+        if (b < base_) {
+          bins_.insert(bins_.begin(), base_ - b, {});
+          base_ = b;
+        }
+        if (b - base_ >= bins_.size()) bins_.resize(b - base_ + 1);
+        bins_[b - base_].push_back(s);
+        ++binned_count_;
+        return;
+      }
+      heap_.push_back(s);
+      std::push_heap(heap_.begin(), heap_.end(), later);
+    }
+    /// The vertex of the seed the next pop returns when it is already in the heap, else none.
+    [[nodiscard]] std::uint32_t next_vertex() const { return heap_.empty() ? none : heap_.front().vertex; }
+    Seed pop() {
+      if (heap_.empty()) {  // the next non-empty bin becomes the heap
+        std::size_t i = lowest_ + 1 > base_ ? lowest_ + 1 - base_ : 0;
+        while (bins_[i].empty()) ++i;
+        lowest_ = base_ + i;
+        std::swap(heap_, bins_[i]);
+        binned_count_ -= heap_.size();
+        std::make_heap(heap_.begin(), heap_.end(), later);
+      }
+      std::pop_heap(heap_.begin(), heap_.end(), later);
+      const Seed s = heap_.back();
+      heap_.pop_back();
+      return s;
+    }
+
+   private:
+    // 256 bins per octave.
+    static std::uint64_t bin(double d) { return std::bit_cast<std::uint64_t>(d) >> 44U; }
+    static constexpr std::uint64_t bin_margin = 4 * 256;  // room below the first bin for seeds pushed later
+    static constexpr std::greater<> later{};
+    bool binned_;
+    std::vector<Seed> heap_;
+    std::vector<std::vector<Seed>> bins_;  // bins_[i]: the seeds of bin base_ + i, unordered
+    std::uint64_t base_ = 0;
+    std::uint64_t lowest_ = 0;  // the bin of the heap: every seed of heap_ is at or below it
+    std::size_t binned_count_ = 0;
+  };
+
+  // The rings of M_d in one flat array, in vertex order. Region growing and reading D visit
+  // only vertex neighbourhoods; through the halfedges each ring is spread over four arrays
+  // of tens of MB, here it is one run of a few indices. Rings that refinement changes are
+  // appended anew (their old slots stay unused).
+  void build_rings() {
+    const std::uint32_t nv = dense_.n_vertices();
+    ring_span_.resize(nv);
+    std::size_t total = 0;
+    for (std::uint32_t v = 0; v < nv; ++v) {
+      const std::uint32_t k = dense_.valence(Vertex(v));
+      ring_span_[v] = {static_cast<std::uint32_t>(total), k};
+      total += k;
+    }
+    if (total >= none) throw TopologyError("build_mt: the dense mesh is too large for 32-bit rings");
+    ring_.reserve(2 * total);  // refinement appends rings (address space only until written)
+    ring_.resize(total);
+    for (std::uint32_t v = 0; v < nv; ++v) {
+      std::uint32_t* out = ring_.data() + ring_span_[v].begin;
+      dense_.for_each_outgoing(Vertex(v), [&](Halfedge h) {
+        if (dense_.is_boundary(h)) throw TopologyError("build_mt: the dense mesh has a boundary");
+        *out++ = dense_.to_vertex(h).idx;
+      });
+    }
+  }
 
   // §6.4.1: pop the nearest (vertex, proxy) pair; an unassigned vertex joins that proxy
   // and pushes its unassigned neighbours, measured to the same proxy. Ties by index.
   // A push is skipped when the vertex already has a pending seed at least as good, i.e.
   // smaller in (distance, proxy): that seed pops first, so the outcome is the same as with
-  // every push kept, with far fewer heap operations.
-  void grow(std::vector<Seed>& seeds) {
+  // every push kept, with far fewer heap operations. The outcome does not depend on the
+  // order of the seeds (the heap orders them totally).
+  // `record`: append each assigned vertex to its member list and to assigned_ (for restore).
+  void grow(const std::vector<Seed>& seeds, SeedQueue& queue, bool record) {
     if (best_.size() < label_.size()) best_.resize(label_.size(), {inf, none});
-    heap_.clear();
-    const auto later = std::greater<>();
     const auto offer = [&](const Seed& s) {
       auto& b = best_[s.vertex];
-      if (std::tie(b.first, b.second) <= std::tie(s.d, s.proxy)) return;
+      // (b.first, b.second) <= (s.d, s.proxy): the pending seed pops first.
+      if (b.first < s.d || (b.first == s.d && b.second <= s.proxy)) return;
       b = {s.d, s.proxy};
-      heap_.push_back(s);
-      std::push_heap(heap_.begin(), heap_.end(), later);
+      queue.push(s);
     };
     for (const Seed& s : seeds) offer(s);
-    while (!heap_.empty()) {
-      std::pop_heap(heap_.begin(), heap_.end(), later);
-      const Seed s = heap_.back();
-      heap_.pop_back();
+    const std::vector<Vec3>& position = dense_.positions();
+    while (!queue.empty()) {
+      const Seed s = queue.pop();
       if (label_[s.vertex] != none) continue;
+      if (const std::uint32_t next = queue.next_vertex(); next != none) {  // hide the next pop's misses
+        __builtin_prefetch(&label_[next]);
+        __builtin_prefetch(&ring_span_[next]);
+        __builtin_prefetch(&position[next]);
+      }
       label_[s.vertex] = s.proxy;
       best_[s.vertex] = {inf, none};  // reset for the next growth that frees this vertex
-      members_[s.proxy].push_back(s.vertex);
+      if (record) {
+        members_[s.proxy].push_back(s.vertex);
+        assigned_.push_back(s.proxy);
+      }
       const Vec3& proxy = proxy_position_[s.proxy];
-      dense_.for_each_outgoing(Vertex(s.vertex), [&](Halfedge h) {
-        const Vertex u = dense_.to_vertex(h);
-        if (label_[u.idx] == none) offer({squared_distance(proxy, dense_.position(u)), u.idx, s.proxy});
-      });
+      for (std::uint32_t u : ring(s.vertex)) {
+        if (label_[u] == none) offer({squared_distance(proxy, position[u]), u, s.proxy});
+      }
     }
   }
 
   static constexpr double inf = std::numeric_limits<double>::infinity();
   TriangleMesh dense_;
+  std::vector<RingSpan> ring_span_;
+  std::vector<std::uint32_t> ring_;
   std::vector<Vec3> proxy_position_;
   std::vector<std::uint32_t> label_;
   std::vector<std::vector<std::uint32_t>> members_;
-  std::vector<std::uint32_t> face_mark_;
+  std::vector<std::uint32_t> assigned_;  // the proxy of each vertex the last growth assigned, in order
+  std::vector<std::uint32_t> face_mark_, vertex_mark_;
   std::uint32_t stamp_ = 0;
-  std::vector<Seed> heap_;  // reused by grow()
+  std::vector<Seed> seeds_;            // the seeds of remove(), reused
+  std::uint32_t seeds_of_ = none;      // the proxy whose removal seeds_ holds (noted by star())
+  SeedQueue queue_{/*binned=*/false};  // reused by the growths of remove()
   std::vector<std::pair<double, std::uint32_t>> best_;  // best pending seed per unlabelled vertex
 };
 
 // Delaunay triangles read from the dense faces around the given vertices (Fig. 7): a face
 // whose three vertices have three different proxies is the triangle of those proxies.
 std::vector<Tri> delaunay_triangles_near(const Clustering& c, const std::vector<std::uint32_t>& vertices) {
-  const TriangleMesh& dense = c.mesh();
   std::vector<Tri> out;
   for (std::uint32_t v : vertices) {
-    dense.for_each_outgoing(Vertex(v), [&](Halfedge h) {
-      if (dense.is_boundary(h)) return;
-      // The face of h is (v, to(h), to(next(h))).
-      const Tri t{c.label(v), c.label(dense.to_vertex(h).idx), c.label(dense.to_vertex(dense.next(h)).idx)};
-      if (t[0] != t[1] && t[1] != t[2] && t[0] != t[2]) out.push_back(canonical(t));
-    });
+    const std::span<const std::uint32_t> ring = c.ring(v);
+    if (ring.empty()) continue;
+    const std::uint32_t lv = c.label(v);
+    std::uint32_t la = c.label(ring.back());
+    for (std::uint32_t b : ring) {
+      // The face (v, a, b), a the neighbour before b in the rotation.
+      const std::uint32_t lb = c.label(b);
+      if (lv != la && la != lb && lv != lb) out.push_back(canonical({lv, la, lb}));
+      la = lb;
+    }
   }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
 
-// Directed boundary edges of a triangle set: edges whose reverse is not in the set.
+// Directed boundary edges of a triangle set: edges whose reverse is not in the set, sorted.
 std::vector<std::pair<std::uint32_t, std::uint32_t>> boundary_edges(const std::vector<Tri>& tris) {
-  std::map<std::pair<std::uint32_t, std::uint32_t>, int> count;
+  using DirectedEdge = std::pair<std::uint32_t, std::uint32_t>;
+  std::vector<DirectedEdge> edges;
+  edges.reserve(3 * tris.size());
   for (const Tri& t : tris) {
-    for (int i = 0; i < 3; ++i) ++count[{t[i], t[(i + 1) % 3]}];
+    for (int i = 0; i < 3; ++i) edges.emplace_back(t[i], t[(i + 1) % 3]);
   }
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
-  for (const auto& [e, n] : count) {
-    if (n != 1) return {{none, none}};  // an edge used twice in one direction: not a surface
-    if (count.find({e.second, e.first}) == count.end()) out.push_back(e);
+  std::sort(edges.begin(), edges.end());
+  if (std::adjacent_find(edges.begin(), edges.end()) != edges.end()) {
+    return {{none, none}};  // an edge used twice in one direction: not a surface
+  }
+  std::vector<DirectedEdge> out;
+  for (const DirectedEdge& e : edges) {
+    if (!std::binary_search(edges.begin(), edges.end(), DirectedEdge{e.second, e.first})) out.push_back(e);
   }
   return out;
 }
@@ -291,18 +465,24 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> boundary_edges(const std::v
 // TOPODISKPROPERTY (§6.4.4) for p_l: every edge at p_l of a triangle in (F_l - F_w) u NF_l
 // is adjacent to exactly two triangles of that set.
 bool topological_disk_property(std::uint32_t pl, const std::vector<Tri>& kept, const std::vector<Tri>& added) {
-  std::map<std::uint32_t, int> edge_count;  // other endpoint -> triangles
+  std::vector<std::uint32_t> ends;  // the other endpoint of each edge at p_l, once per triangle
   const auto count = [&](const Tri& t) {
     for (int i = 0; i < 3; ++i) {
       if (t[i] == pl) {
-        ++edge_count[t[(i + 1) % 3]];
-        ++edge_count[t[(i + 2) % 3]];
+        ends.push_back(t[(i + 1) % 3]);
+        ends.push_back(t[(i + 2) % 3]);
       }
     }
   };
   for (const Tri& t : kept) count(t);
   for (const Tri& t : added) count(t);
-  return std::all_of(edge_count.begin(), edge_count.end(), [](const auto& e) { return e.second == 2; });
+  std::sort(ends.begin(), ends.end());
+  for (std::size_t i = 0; i < ends.size(); i += 2) {
+    if (i + 1 >= ends.size() || ends[i + 1] != ends[i] || (i + 2 < ends.size() && ends[i + 2] == ends[i])) {
+      return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace
@@ -380,6 +560,18 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   t0 = Clock::now();
   report_progress(options.progress, "dense mesh", 0.0);
   TriangleMesh dense = TriangleMesh::from_soup(spatially_sorted(rdt.triangulation));
+  {
+    // Room for the uniform steps and twice as much for cluster refinement (which grew M_d by
+    // 17-70 % on the data meshes): address space only until written, and no reallocation,
+    // copy and page faults of the halfedge arrays in the middle of the decimation.
+    std::size_t v = dense.n_vertices(), e = dense.n_edges(), f = dense.n_faces();
+    for (int step = 0; step < options.dense_subdivisions; ++step) {
+      v += f;
+      e += 3 * f;
+      f *= 3;
+    }
+    dense.reserve(2 * v, 2 * e, 2 * f);
+  }
   for (int step = 0; step < options.dense_subdivisions; ++step) (void)sqrt3_subdivide(dense);
   stats.dense_vertices = dense.n_vertices();
   stats.dense_triangles = dense.n_faces();
@@ -403,9 +595,22 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   Combination current(n);
   std::vector<Tri> initial;
   {
-    std::vector<std::uint32_t> all(clusters.mesh().n_vertices());
-    for (std::uint32_t v = 0; v < all.size(); ++v) all[v] = v;
-    initial = delaunay_triangles_near(clusters, all);
+    // delaunay_triangles_near over every vertex, with each dense face read once (from its
+    // smallest vertex) rather than from all three: the same set, a third of the sort.
+    for (std::uint32_t v = 0; v < clusters.mesh().n_vertices(); ++v) {
+      const std::span<const std::uint32_t> ring = clusters.ring(v);
+      if (ring.empty()) continue;
+      const std::uint32_t lv = clusters.label(v);
+      std::uint32_t a = ring.back();
+      for (std::uint32_t b : ring) {
+        const std::uint32_t la = clusters.label(a);
+        const std::uint32_t lb = clusters.label(b);
+        if (v < a && v < b && lv != la && la != lb && lv != lb) initial.push_back(canonical({lv, la, lb}));
+        a = b;
+      }
+    }
+    std::sort(initial.begin(), initial.end());
+    initial.erase(std::unique(initial.begin(), initial.end()), initial.end());
     TriangleSoup dh;
     dh.points = points;
     for (const Tri& t : initial) dh.triangles.push_back(t);
@@ -453,8 +658,8 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     for (const auto& e : hole) {
       const std::uint32_t pl = e.first;
       std::vector<Tri> kept;
-      for (std::uint32_t id : current.incident(pl)) {
-        const Tri& t = mt.triangles[id].vertices;
+      for (const Combination::Entry& entry : current.incident(pl)) {
+        const Tri& t = entry.t;
         if (t[0] != w && t[1] != w && t[2] != w) kept.push_back(t);
       }
       if (!topological_disk_property(pl, kept, added)) return Verdict::topology;
@@ -468,12 +673,9 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   for (std::uint32_t w = n - 1; w >= 1; --w) {
     if ((n - 1 - w) % 256 == 0) report_progress(options.progress, "decimation", static_cast<double>(n - 1 - w) / n);
     // St(p_w, D_w), read before the clusters change.
-    std::vector<Tri> star_d;
-    for (const Tri& t : delaunay_triangles_near(clusters, clusters.members(w))) {
-      if (t[0] == w || t[1] == w || t[2] == w) star_d.push_back(t);
-    }
+    const std::vector<Tri> star_d = clusters.star(w);
     std::vector<Tri> star_c;
-    for (std::uint32_t id : current.incident(w)) star_c.push_back(mt.triangles[id].vertices);
+    for (const Combination::Entry& e : current.incident(w)) star_c.push_back(e.t);
     std::sort(star_c.begin(), star_c.end());
 
     if (star_d != star_c || star_c.empty()) {
@@ -512,7 +714,8 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     // graded prefix is at most P_{w} = {p_0..p_{w-1}} and its Hausdorff bound is that
     // prefix's covering radius, the beta recorded with p_{w-1}.
     mt.nodes.push_back({w, s.level, s.alpha, s.beta, samples[w - 1].beta});
-    const std::vector<std::uint32_t> star_ids = current.incident(w);
+    std::vector<std::uint32_t> star_ids;
+    for (const Combination::Entry& e : current.incident(w)) star_ids.push_back(e.id);
     for (std::uint32_t id : star_ids) current.remove(mt, id, node);
     for (const Tri& t : added) current.add(mt, t, node);
     ++stats.removed;
