@@ -11,6 +11,8 @@
 #   --quick          skip the large meshes (armadillo; igea, whose build takes 3-7 min and ~1.5 GB)
 #   --aip MODE       MeshLab AIP: auto (bunny00 only, default), all, none (minutes per mesh)
 #   --reuse-mt       reuse the .hmt files of an earlier run in BUILD_DIR/eval (development only)
+#   --no-param       skip the parametrization results (bench/param_figures.py, bench/param_aip.py),
+#                    which otherwise follow: docs/results/param_*.{md,png}
 # Environment: BUILD_DIR, HPDSMT_DATA_DIR (default ../shared/data), JOBS (ninja -j, default 2).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -19,8 +21,12 @@ build_dir="${BUILD_DIR:-build}"
 command_line="bench/evaluate.sh $(printf '%q ' "$@")"
 
 want_aip=1
+want_param=1
+eval_args=()
 prev=""
 for arg in "$@"; do
+  if [ "$arg" = "--no-param" ]; then want_param=0; continue; fi
+  eval_args+=("$arg")
   if [ "$prev" = "--aip" ] && [ "$arg" = "none" ]; then want_aip=0; fi
   case "$arg" in --aip=none) want_aip=0 ;; esac
   prev="$arg"
@@ -40,4 +46,12 @@ ninja -C "$build_dir" -j "${JOBS:-2}" hpdsmt_cli hpdsmt_peers
 
 # -- run -----------------------------------------------------------------------------------
 # Debian's interpreter, which has the packages installed above (not a pyenv/venv python3 on PATH).
-exec /usr/bin/python3 bench/evaluate.py --build-dir "$build_dir" --command "$command_line" "$@"
+/usr/bin/python3 bench/evaluate.py --build-dir "$build_dir" --command "$command_line" "${eval_args[@]}"
+if [ "$want_param" = 1 ]; then
+  # The parametrization's results in docs/results/ (issue 7): drain maps and pictures, then
+  # MeshLab AIP at the same base sizes (a few minutes per mesh; skipped with --aip none).
+  /usr/bin/python3 bench/param_figures.py --build-dir "$build_dir"
+  if [ "$want_aip" = 1 ]; then
+    /usr/bin/python3 bench/param_aip.py --build-dir "$build_dir" --meshes kitten,fertility,elephant
+  fi
+fi
