@@ -21,15 +21,18 @@ json="bench/results/$results.json"
 md="bench/results/$results.md"
 cmd=("$build_dir/bench/mt_bench" --benchmark_format=console
      --benchmark_out="$json" --benchmark_out_format=json "$@")
+# The tree's state before the run (the run itself rewrites bench/results/).
+commit="$(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
+dirty=""
+if ! git diff --quiet HEAD -- src include bench ':!bench/results' 2>/dev/null; then
+  dirty=" (with uncommitted changes in src/, include/ or bench/)"
+fi
 load_before="$(cut -d' ' -f1-3 /proc/loadavg)"
 start="$(date -u '+%Y-%m-%d %H:%M:%S UTC')"
 echo "+ ${cmd[*]}"
 "${cmd[@]}"
 load_after="$(cut -d' ' -f1-3 /proc/loadavg)"
 
-commit="$(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
-dirty=""
-if ! git diff --quiet HEAD -- src include bench 2>/dev/null; then dirty=" (with uncommitted changes in src/, include/ or bench/)"; fi
 export MT_JSON="$json" MT_CMD="${MT_RESULTS:+MT_RESULTS=$MT_RESULTS }bench/run_mt_bench.sh $(printf '%q ' "$@")" MT_RUN="$(printf '%q ' "${cmd[@]}")" MT_START="$start" \
        MT_LOAD_BEFORE="$load_before" MT_LOAD_AFTER="$load_after" MT_COMMIT="$commit$dirty" \
        MT_CPU="$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')" \
