@@ -29,6 +29,8 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "bench"))
+from evaluate import git  # noqa: E402  (one git helper for the bench scripts)
 FILES = {"bunny00": "bunny00.off", "kitten": "kitten.off", "fertility": "fertility.off", "elephant": "elephant.off"}
 SAMPLING_RATE = 5   # AIP remeshing: 3 F (rate - 1)^2 triangles
 OURS_K = 7          # ours: K^2 F triangles
@@ -131,13 +133,6 @@ def repair_remesh(src, dst):
         for f in faces:
             out.write(f"3 {rank[f[0]]} {rank[f[1]]} {rank[f[2]]}\n")
     return max(used) >= nv
-
-
-def git(*args):
-    try:
-        return subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True, check=True).stdout.strip()
-    except Exception:  # noqa: BLE001
-        return "unknown"
 
 
 def main():

@@ -25,6 +25,8 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "bench"))
+from evaluate import git  # noqa: E402  (one git helper for the bench scripts)
 FILES = {"bunny00": "bunny00.off", "kitten": "kitten.off", "fertility": "fertility.off", "elephant": "elephant.off"}
 # Camera per mesh: turn about the vertical axis, tilt (degrees) and which input axis is up.
 VIEWS = {"bunny00": (-25.0, 10.0, 1), "kitten": (-30.0, 10.0, 1), "fertility": (20.0, 10.0, 1),
@@ -193,13 +195,6 @@ def table(rows, command):
     md += ["", "folded (replaying all): the same run with `--keep-vertices off` (every removal of the drain "
            "replayed, local fix and re-flattening still on)."]
     return "\n".join(md) + "\n"
-
-
-def git(*args):
-    try:
-        return subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True, check=True).stdout.strip()
-    except Exception:  # noqa: BLE001
-        return "unknown"
 
 
 def main():
