@@ -319,28 +319,14 @@ void TriangleMesh::flip(Edge e) {
   if (vertex_halfedge_[b.idx] == o0) vertex_halfedge_[b.idx] = h1;
 }
 
-Vertex TriangleMesh::split(Face f, const Vec3& p) {
-  const Halfedge h0 = halfedge(f);  // a -> b
-  const Halfedge h1 = next(h0);     // b -> c
-  const Halfedge h2 = next(h1);     // c -> a
-  const Vertex a = from_vertex(h0);
-  const Vertex b = to_vertex(h0);
-  const Vertex c = to_vertex(h1);
-  const Vertex v = add_vertex(p);
-
+void TriangleMesh::wire_split(Face f, Face f1, Face f2, Halfedge h0, Halfedge ta, Halfedge tb, Halfedge tc,
+                              Vertex v) {
+  const Halfedge h1 = next(h0);  // b -> c (h0 = a -> b still links to it)
+  const Halfedge h2 = next(h1);  // c -> a
   // For x in {a, b, c}: t_x = v -> x, and its twin f_x = x -> v.
-  const Halfedge ta = new_edge(v, a);
-  const Halfedge tb = new_edge(v, b);
-  const Halfedge tc = new_edge(v, c);
   const Halfedge fa = opposite(ta);
   const Halfedge fb = opposite(tb);
   const Halfedge fc = opposite(tc);
-
-  const auto f1 = Face(n_faces());
-  const auto f2 = Face(n_faces() + 1);
-  face_halfedge_.push_back(h1);
-  face_halfedge_.push_back(h2);
-
   // f  = (a -> b, b -> v, v -> a)
   link(h0, fb);
   link(fb, ta);
@@ -361,9 +347,29 @@ Vertex TriangleMesh::split(Face f, const Vec3& p) {
   face_[h2.idx] = f2;
   face_[fa.idx] = f2;
   face_[tc.idx] = f2;
-
   face_halfedge_[f.idx] = h0;
   vertex_halfedge_[v.idx] = ta;
+}
+
+Vertex TriangleMesh::split(Face f, const Vec3& p) {
+  const Halfedge h0 = halfedge(f);  // a -> b
+  const Halfedge h1 = next(h0);     // b -> c
+  const Halfedge h2 = next(h1);     // c -> a
+  const Vertex a = from_vertex(h0);
+  const Vertex b = to_vertex(h0);
+  const Vertex c = to_vertex(h1);
+  const Vertex v = add_vertex(p);
+
+  // For x in {a, b, c}: t_x = v -> x, and its twin f_x = x -> v.
+  const Halfedge ta = new_edge(v, a);
+  const Halfedge tb = new_edge(v, b);
+  const Halfedge tc = new_edge(v, c);
+
+  const auto f1 = Face(n_faces());
+  const auto f2 = Face(n_faces() + 1);
+  face_halfedge_.push_back(h1);
+  face_halfedge_.push_back(h2);
+  wire_split(f, f1, f2, h0, ta, tb, tc, v);
   return v;
 }
 
@@ -411,25 +417,7 @@ void TriangleMesh::split_all_faces() {
       const Face f2(nf + 2 * i + 1);
       face_halfedge_[f1.idx] = h1;
       face_halfedge_[f2.idx] = h2;
-      link(h0, fb);
-      link(fb, ta);
-      link(ta, h0);
-      face_[fb.idx] = f;
-      face_[ta.idx] = f;
-      link(h1, fc);
-      link(fc, tb);
-      link(tb, h1);
-      face_[h1.idx] = f1;
-      face_[fc.idx] = f1;
-      face_[tb.idx] = f1;
-      link(h2, fa);
-      link(fa, tc);
-      link(tc, h2);
-      face_[h2.idx] = f2;
-      face_[fa.idx] = f2;
-      face_[tc.idx] = f2;
-      face_halfedge_[f.idx] = h0;
-      vertex_halfedge_[v.idx] = ta;
+      wire_split(f, f1, f2, h0, ta, tb, tc, v);
     }
   };
   tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, nf, 4096), split_range);
