@@ -241,11 +241,12 @@ class Evaluation:
         env = dict(os.environ, QT_QPA_PLATFORM="offscreen")
         cmd = ["xvfb-run", "-a", "-s", "-screen 0 1024x768x24", "meshlabserver", "-i",
                Path(input_path).resolve(), "-s", mlx.resolve()]
-        # meshlabserver 2020.09 sometimes exits 255 a few seconds into this filter (seen once at
-        # bunny00's 738 count; the same script then ran to the end by hand): one retry when a
-        # run fails within two minutes.
+        # meshlabserver 2020.09 sometimes exits 255 a few seconds into this filter (seen at
+        # bunny00's 738 count, and on fertility in bench/param_aip.py: 1 of 3 runs by hand; the
+        # same script then runs to the end): up to three retries while a run fails within two
+        # minutes. The failed attempts are reported with the result.
         failures = []
-        for attempt in (1, 2):
+        for attempt in (1, 2, 3, 4):
             try:
                 _, wall, rss, code, err = run(cmd, env=env, timeout=self.a.aip_timeout, check=False)
             except Exception as e:  # noqa: BLE001

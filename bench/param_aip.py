@@ -81,8 +81,8 @@ def run_aip(mesh, faces, d, reuse):
     else:
         (d / "aip.mlx").write_text(text)
         # meshlabserver 2020.09 sometimes exits 255 early in this filter (bench/evaluate.py):
-        # one retry when a run fails within two minutes.
-        for attempt in (1, 2):
+        # up to three retries while a run fails within two minutes.
+        for attempt in (1, 2, 3, 4):
             log("+", " ".join(shlex.quote(str(c)) for c in cmd))
             t0 = time.monotonic()
             with open(d / "stdout.txt", "w") as out, open(d / "stderr.txt", "w") as err:
@@ -234,6 +234,11 @@ def report(results, a):
                        f"closed manifold of the input's genus: {'yes' if r['aip']['remesh_closed_manifold_same_genus'] else '**no**'})"
                        for n, r in results.items() if "remesh_stats" in r["aip"]) + ".", "", "AIP commands:", ""]
     md += [f"- {n}: `{r['aip']['command']}`" for n, r in results.items()]
+    retried = [f"{n} ({'; '.join(r['aip']['failed_attempts'])})" for n, r in results.items()
+               if r["aip"].get("failed_attempts") and "error" not in r["aip"]]
+    if retried:
+        md += ["", "Runs that succeeded after failed attempts (meshlabserver exiting early, then the same "
+               "script running to the end): " + ", ".join(retried) + "."]
     return "\n".join(md) + "\n"
 
 
