@@ -57,6 +57,9 @@ target_link_libraries(hpdsmt
           hpdsmt_warnings hpdsmt_sanitize)
 target_link_libraries(hpdsmt INTERFACE hpdsmt_sanitize)
 target_compile_definitions(hpdsmt PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK)
+# Hole filling fairs with CGAL's Eigen sparse solver traits, which CGAL enables with this macro
+# (what its CGAL::Eigen3_support target sets); only that file uses them.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/mesh/hole_filling.cpp PROPERTIES COMPILE_DEFINITIONS CGAL_EIGEN3_ENABLED)
 
 configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/include/hpdsmt/version.h @ONLY)
 

@@ -28,17 +28,22 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 
-# Closed meshes of the data folder, in the order of the tables. "large": skipped by --quick.
+# Meshes of the data folder, in the order of the tables. "large": skipped by --quick.
 MESHES = [
     ("bunny00", "bunny00.off", False),
     ("kitten", "kitten.off", False),
     ("fertility", "fertility.off", False),
     ("elephant", "elephant.off", False),
     ("spot", "spot.obj", False),
+    ("ChineseDragon-10kv", "ChineseDragon-10kv.off", False),
     ("armadillo", "armadillo.off", True),
     ("igea", "igea.ply", True),
 ]
-SEED_NAMES = {"bunny00": "Bunny", "fertility": "Fertility"}  # rows of the seed's Table 1
+# Open meshes (ChineseDragon: two holes of 3 edges): hpdsmt and the peers both read them with
+# --fill-holes, the same deterministic filling, so every method gets the same closed input; the
+# scores are taken against the file as it is.
+OPEN_MESHES = {"ChineseDragon-10kv.off"}
+SEED_NAMES = {"bunny00": "Bunny", "fertility": "Fertility", "ChineseDragon-10kv": "Chinese Dragon"}  # rows of the seed's Table 1
 METHODS = ["HPDS-MT", "EMS", "LT", "REMESH", "AIP"]
 COLUMNS = ["dataset", "method", "triangles", "min_angle_min", "min_angle_mean", "min_angle_sd",
            "max_angle_max", "max_angle_mean", "max_angle_sd", "aspect_max", "aspect_mean", "aspect_sd",
@@ -198,6 +203,8 @@ class Evaluation:
             log(f"reusing {hmt} (--reuse-mt)")
             return hmt, json.loads(info.read_text())
         cmd = [self.hpdsmt, "build", input_path, "-o", hmt, "--json", "-q"]
+        if Path(input_path).name in OPEN_MESHES:
+            cmd.append("--fill-holes")
         if ratio is not None:
             cmd += ["--ratio", str(ratio)]
         j, wall, rss = run_json(cmd)
@@ -212,6 +219,8 @@ class Evaluation:
 
     def peer(self, method, input_path, out, n):
         cmd = [self.peers, method, input_path, "-o", out, "-n", str(n)]
+        if Path(input_path).name in OPEN_MESHES:
+            cmd.append("--fill-holes")
         j, wall, rss = run_json(cmd)
         j["wall_seconds"] = wall
         j["process_peak_rss_mb"] = rss
@@ -525,7 +534,11 @@ def write_table_md(path, rows, results, command):
              "loaded MT (the build is a one-off cost, see [`timing.md`](timing.md)), EMS/LT the edge collapse, "
              "REMESH the one remeshing at the length found (the search is in `timing.md`), AIP the whole "
              "`meshlabserver` process. Bold: best per column within a row group (for σ and valence max the "
-             "smallest; valence μ is set by Euler's formula and not ranked).")
+             "smallest; valence μ is set by Euler's formula and not ranked). Open inputs ("
+             + ", ".join(f"`{m}`" for m in sorted(OPEN_MESHES)) + ", two holes of 3 edges) are read by `hpdsmt "
+             "build` and by the peers with `--fill-holes` (the same deterministic filling, "
+             "`docs/hole-filling.md`), so every method simplifies the same closed surface; they are scored "
+             "against the file as it is.")
     w.append("")
     w.append("Bounds for c = 0.95 (Proposition 4): every angle in [28.36°, 123.28°], aspect ratio ≤ 3.209.")
     w.append("")

@@ -7,7 +7,8 @@
 # bench/evaluate.py, which writes docs/results/: table1.csv, table1.md, timing.{md,csv},
 # fig10.{png,md}, fig11.{png,md}, fig12_bunny00.png, evaluation.json. Intermediate meshes go to
 # BUILD_DIR/eval. Options (passed to bench/evaluate.py, see its --help):
-#   --meshes a,b     only these meshes (stems: bunny00 kitten fertility elephant spot armadillo igea)
+#   --meshes a,b     only these meshes (stems: bunny00 kitten fertility elephant spot ChineseDragon-10kv
+#                    armadillo igea; ChineseDragon's two small holes are filled, --fill-holes, for every method)
 #   --quick          skip the large meshes (armadillo; igea, whose build takes 3-7 min and ~1.5 GB)
 #   --aip MODE       MeshLab AIP: auto (bunny00 only, default), all, none (minutes per mesh)
 #   --reuse-mt       reuse the .hmt files of an earlier run in BUILD_DIR/eval (development only)

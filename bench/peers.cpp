@@ -138,10 +138,11 @@ struct Args {
   double tolerance = 0.02;
   int max_steps = 14;
   unsigned iterations = 5;
+  bool fill_holes = false;
 };
 
 int run(const Args& args) {
-  const hpdsmt::LoadedSurface loaded = hpdsmt::load_closed_surface(args.input);
+  const hpdsmt::LoadedSurface loaded = hpdsmt::load_closed_surface(args.input, args.fill_holes);
   const std::size_t input_faces = loaded.mesh.n_faces();
   if (args.triangles >= input_faces) {
     throw hpdsmt::InvalidArgument("--triangles " + std::to_string(args.triangles) + ": the input " + args.input +
@@ -254,6 +255,10 @@ int main(int argc, char** argv) {
   app.add_option("--iterations", args.iterations, "remesh: isotropic_remeshing iterations per step")
       ->default_val(5)
       ->check(CLI::Range(1, 100));
+  app.add_flag(
+      "--fill-holes", args.fill_holes,
+      "Fill the holes of an open input first, exactly as hpdsmt build --fill-holes does (same input for "
+      "every method)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -26,13 +26,14 @@ struct BuildArgs {
   SamplingOptions sampling;
   BuildOptions build;
   int threads = 0;
+  bool fill_holes = false;
   bool json = false;
   bool quiet = false;
 };
 
 int run_build(BuildArgs& args) {
   // Refuse a bad input before any work (load_closed_surface names the problems).
-  const LoadedSurface surface = load_closed_surface(args.input);
+  const LoadedSurface surface = load_closed_surface(args.input, args.fill_holes);
   std::unique_ptr<tbb::global_control> threads;
   if (args.threads > 0) {
     threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
@@ -58,7 +59,9 @@ int run_build(BuildArgs& args) {
                      {"dense_steps", args.build.dense_subdivisions},
                      {"refinement_levels", args.build.refinement_levels},
                      {"recovery_rounds", args.build.topology_recovery_rounds},
-                     {"conflicts_stay_in_clustering", args.build.conflicts_stay_in_clustering}};
+                     {"conflicts_stay_in_clustering", args.build.conflicts_stay_in_clustering},
+                     {"fill_holes", args.fill_holes}};
+  if (args.fill_holes) meta["hole_filling"] = hole_filling_json(surface.holes);
   meta["initial_mesh"] = s.initial_from_clustering ? "LRDC of the dense clustering (D_h)" : "restricted Delaunay";
   meta["finest_radius"] = sampling.finest_radius;
   meta["coarsest_radius"] = sampling.coarsest_radius;
@@ -119,6 +122,7 @@ int run_build(BuildArgs& args) {
     print_json(meta);
     return 0;
   }
+  print_hole_filling(surface.holes);
   std::printf("%zu samples in %zu levels (r %.6g .. %.6g); removed %zu, kept %zu (mismatch %zu, not a disk %zu, "
               "topology %zu, shape %zu)\n",
               s.samples, sampling.levels.size(), sampling.coarsest_radius, sampling.finest_radius, s.removed,
@@ -173,6 +177,7 @@ Runner add_build_command(CLI::App& app) {
                 "The paper's literal Algorithm 1: a vertex that cannot be removed leaves the Voronoi clustering "
                 "D anyway, so its neighbours fail cond_1 (a larger drain)");
   sub->add_option("--threads", args->threads, "Worker threads (0: all cores)")->default_val(0)->check(CLI::NonNegativeNumber);
+  add_fill_holes_flag(*sub, args->fill_holes);
   sub->add_flag("--json", args->json, "Print a JSON report on stdout");
   sub->add_flag("-q,--quiet", args->quiet, "No progress bar");
   return [args] { return run_build(*args); };

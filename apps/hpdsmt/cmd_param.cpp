@@ -93,7 +93,10 @@ int run_param(const ParamArgs& args) {
                             " differs from the recorded " + recorded + ")");
     }
   }
-  const TriangleMesh input = load_closed_surface(args.input).mesh;
+  // An MT built with --fill-holes maps the filled input: the same (deterministic) filling.
+  const bool fill_holes = meta.is_object() && meta.contains("options") && meta["options"].is_object() &&
+                          meta["options"].value("fill_holes", false);
+  const TriangleMesh input = load_closed_surface(args.input, fill_holes).mesh;
   const MtGraph graph(mt);
   std::vector<std::uint8_t> applied = drain_front(graph);
   nlohmann::json front_json = {{"front", "drain"}};

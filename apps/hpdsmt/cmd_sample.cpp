@@ -20,6 +20,7 @@ struct SampleArgs {
   std::string input;
   std::string output;
   SamplingOptions options;
+  bool fill_holes = false;
   bool json = false;
   bool quiet = false;
 };
@@ -27,7 +28,7 @@ struct SampleArgs {
 nlohmann::json finite_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 int run_sample(SampleArgs& args) {
-  const LoadedSurface surface = load_closed_surface(args.input);
+  const LoadedSurface surface = load_closed_surface(args.input, args.fill_holes);
   const TriangleMesh& mesh = surface.mesh;
   ProgressBar bar(!args.quiet);
   args.options.progress = bar.callback();
@@ -79,7 +80,9 @@ int run_sample(SampleArgs& args) {
                     {"coarsest_samples", args.options.coarsest_samples},
                     {"seed", args.options.seed},
                     {"sample_budget", args.options.sample_budget},
-                    {"force", args.options.force}};
+                    {"force", args.options.force},
+                    {"fill_holes", args.fill_holes}};
+    if (args.fill_holes) j["hole_filling"] = hole_filling_json(surface.holes);
     j["samples"] = r.samples.size();
     j["levels"] = r.levels.size();
     j["finest_radius"] = r.finest_radius;
@@ -114,6 +117,7 @@ int run_sample(SampleArgs& args) {
     print_json(j);
     return 0;
   }
+  print_hole_filling(surface.holes);
   std::printf("%zu samples in %zu levels, radii %.6g (level 1) .. %.6g (level %zu), ratio %.3g\n",
               r.samples.size(), r.levels.size(), r.coarsest_radius, r.finest_radius, r.levels.size(), r.ratio);
   if (r.lfs_min > 0.0) std::printf("local feature size at the vertices: min %.6g, median %.6g\n", r.lfs_min, r.lfs_median);
@@ -165,6 +169,7 @@ Runner add_sample_command(CLI::App& app) {
       ->default_val(20.0)
       ->check(CLI::PositiveNumber);
   sub->add_flag("--force", args->options.force, "Sample even over the budget");
+  add_fill_holes_flag(*sub, args->fill_holes);
   sub->add_flag("--json", args->json, "Print a JSON report on stdout");
   sub->add_flag("-q,--quiet", args->quiet, "No progress bar");
   return [args] { return run_sample(*args); };

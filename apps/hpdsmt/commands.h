@@ -27,3 +27,18 @@ nlohmann::json report_header(const std::string& command, const std::string& inpu
 void print_json(const nlohmann::json& j);
 
 }  // namespace hpdsmt::cli
+
+namespace hpdsmt {
+struct HoleFillingReport;
+}
+
+namespace hpdsmt::cli {
+
+/// `--fill-holes` for the commands that read a closed surface.
+void add_fill_holes_flag(CLI::App& command, bool& flag);
+/// The holes filled, for --json reports and the .hmt metadata.
+nlohmann::json hole_filling_json(const HoleFillingReport& report);
+/// One line on stdout when holes were filled.
+void print_hole_filling(const HoleFillingReport& report);
+
+}  // namespace hpdsmt::cli

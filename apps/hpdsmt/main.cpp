@@ -2,11 +2,13 @@
 // hpdsmt: build multi-triangulations with provably well-shaped triangles and extract
 // adaptive meshes from them. This file only wires the subcommands and maps errors to
 // exit codes: 0 success, 1 bad input or failed run, 2 usage error.
+#include <cstdio>
 #include <iostream>
 #include <vector>
 
 #include "commands.h"
 #include "hpdsmt/mesh/exceptions.h"
+#include "hpdsmt/mesh/hole_filling.h"
 #include "hpdsmt/util/hash.h"
 #include "hpdsmt/version.h"
 
@@ -23,6 +25,36 @@ nlohmann::json report_header(const std::string& command, const std::string& inpu
 }
 
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << '\n'; }
+
+void add_fill_holes_flag(CLI::App& command, bool& flag) {
+  command.add_flag(
+      "--fill-holes", flag,
+      "Fill the holes of an open input first (CGAL: minimal-area triangulation of each boundary loop, "
+      "refined and faired; docs/hole-filling.md) instead of refusing it");
+}
+
+nlohmann::json hole_filling_json(const HoleFillingReport& report) {
+  nlohmann::json holes = nlohmann::json::array();
+  for (const FilledHole& h : report.holes) {
+    holes.push_back({{"boundary_edges", h.boundary_edges},
+                     {"first_vertex", h.first_vertex},
+                     {"faces_added", h.faces_added},
+                     {"vertices_added", h.vertices_added},
+                     {"faired", h.faired}});
+  }
+  return {{"holes", report.holes.size()},
+          {"faces_added", report.faces_added()},
+          {"vertices_added", report.vertices_added()},
+          {"per_hole", holes}};
+}
+
+void print_hole_filling(const HoleFillingReport& report) {
+  if (report.holes.empty()) return;
+  std::size_t edges = 0;
+  for (const FilledHole& h : report.holes) edges += h.boundary_edges;
+  std::printf("filled %zu holes (%zu boundary edges): %zu triangles and %zu vertices added\n",
+              report.holes.size(), edges, report.faces_added(), report.vertices_added());
+}
 
 }  // namespace hpdsmt::cli
 

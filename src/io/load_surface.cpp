@@ -1,16 +1,33 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "hpdsmt/io/load_surface.h"
 
+#include <string>
+
 #include "hpdsmt/io/mesh_io.h"
+#include "hpdsmt/mesh/exceptions.h"
 
 namespace hpdsmt {
 
-LoadedSurface load_closed_surface(const std::filesystem::path& file) {
+LoadedSurface load_closed_surface(const std::filesystem::path& file, bool fill_holes) {
   TriangleSoup soup = read_mesh(file);
-  TopologyReport topology = analyze_topology(soup);
-  require_closed_manifold(topology, file.string());
+  const TopologyReport topology = analyze_topology(soup);
+  HoleFillingReport holes;
+  if (fill_holes && topology.boundary_edges > 0) {
+    holes = hpdsmt::fill_holes(soup, file.string());
+    require_closed_manifold(analyze_topology(soup), file.string() + " (after filling " +
+                                                        std::to_string(holes.holes.size()) + " holes)");
+  } else if (!fill_holes && topology.boundary_edges > 0 && topology.contract_violations().size() == 1) {
+    // Holes are the only problem: say how to go on.
+    try {
+      require_closed_manifold(topology, file.string());
+    } catch (const TopologyError& e) {
+      throw TopologyError(std::string(e.what()) + " (--fill-holes fills the holes)");
+    }
+  } else {
+    require_closed_manifold(topology, file.string());
+  }
   const std::size_t dropped = remove_isolated_vertices(soup);
-  return {TriangleMesh::from_soup(soup), topology, dropped};
+  return {TriangleMesh::from_soup(soup), topology, dropped, std::move(holes)};
 }
 
 }  // namespace hpdsmt

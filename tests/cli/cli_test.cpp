@@ -471,3 +471,47 @@ TEST(Cli, ParamWritesEveryOutputAndRefusesAnotherInput) {
   }
   expect_no_temporaries(dir);
 }
+
+TEST(Cli, FillHolesOnRequestForBuildSampleAndParam) {
+  const auto dir = hpdsmt::test::scratch_dir("cli_fill_holes");
+  // The default mesh with two triangles taken out: two holes of 3 edges.
+  hpdsmt::TriangleSoup soup = hpdsmt::read_mesh(default_mesh);
+  soup.triangles.erase(soup.triangles.begin() + 2000);
+  soup.triangles.erase(soup.triangles.begin() + 100);
+  const auto open = dir / "holes.off";
+  hpdsmt::write_off(soup, open);
+  ASSERT_EQ(hpdsmt::analyze_topology(soup).boundary_loops, 2u);
+
+  const auto model = dir / "holes.hmt";
+  RunResult r = run("build " + quoted(open) + " -o " + quoted(model) + " -q");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("holes.off"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("6 boundary edges in 2 loops"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--fill-holes"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(model));
+
+  r = run("build " + quoted(open) + " -o " + quoted(model) + " --fill-holes --json -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["hole_filling"]["holes"].get<std::size_t>(), 2u);
+  EXPECT_EQ(j["hole_filling"]["faces_added"].get<std::size_t>(), 2u);
+  EXPECT_EQ(j["options"]["fill_holes"].get<bool>(), true);
+  EXPECT_EQ(j["mt_quality"]["violating_triangles"].get<std::size_t>(), 0u);
+  EXPECT_TRUE(std::filesystem::exists(model));
+
+  const auto samples = dir / "holes.ply";
+  r = run("sample " + quoted(open) + " -o " + quoted(samples) + " --fill-holes --json -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["hole_filling"]["holes"].get<std::size_t>(), 2u);
+  EXPECT_GT(j["samples"].get<std::size_t>(), 0u);
+
+  // param reads the option from the model and fills the input the same way.
+  const auto prefix = dir / "holes";
+  r = run("param " + quoted(model) + " --input " + quoted(open) + " -o " + quoted(prefix) + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run("info " + quoted(dir / "holes.base.off") + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["genus"].get<long long>(), 1);
+  expect_no_temporaries(dir);
+}
