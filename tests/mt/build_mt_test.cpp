@@ -29,6 +29,10 @@ namespace {
 struct Expect {
   long long genus = 0;
   std::size_t max_drain = 0;  ///< the drain must have at most this many triangles
+  /// Root (T_0) triangles allowed outside the shape bounds: 0 except for a documented gap
+  /// (docs/build-mt.md, "Where the root breaks the bounds"). Triangles made by Algorithm 1
+  /// are always checked against zero.
+  std::size_t root_violations_allowed = 0;
 };
 
 // The Hausdorff bound of the prefix front after applying nodes [0, k): Proposition 6 with z
@@ -66,14 +70,27 @@ BuildResult check_build(const TriangleMesh& mesh, const SamplingResult& sampling
                   front.triangles.size(), d.max, bound);
     }
   }
-  // Every triangle of the MT keeps the shape bounds of the ratio (Proposition 4).
+  // Every triangle of the MT keeps the shape bounds of the ratio (Proposition 4): those of
+  // the root, and those Algorithm 1 creates.
   TriangleSoup all;
+  TriangleSoup root;
+  TriangleSoup created;
   for (const MtSample& s : mt.samples) all.points.push_back(s.position);
-  for (const MtTriangle& t : mt.triangles) all.triangles.push_back(t.vertices);
-  const BoundViolations v = count_bound_violations(all, sampling.ratio);
+  root.points = created.points = all.points;
+  for (const MtTriangle& t : mt.triangles) {
+    all.triangles.push_back(t.vertices);
+    (t.creator == 0 ? root : created).triangles.push_back(t.vertices);
+  }
+  const BoundViolations v = count_bound_violations(created, sampling.ratio);
   EXPECT_EQ(v.above_aspect_ratio_bound, 0u) << name;
   EXPECT_EQ(v.below_min_angle_bound, 0u) << name;
   EXPECT_EQ(v.above_max_angle_bound, 0u) << name;
+  const BoundViolations vr = count_bound_violations(root, sampling.ratio);
+  EXPECT_LE(vr.violating_triangles, expect.root_violations_allowed) << name << ": root triangles outside the bounds";
+  if (vr.violating_triangles > 0) {
+    std::printf("%s: %zu of %zu root triangles outside the bounds (allowed here: %zu)\n", name,
+                vr.violating_triangles, root.triangles.size(), expect.root_violations_allowed);
+  }
   const QualityStats quality = triangle_quality(all);
   const TriangleSoup drain = mt_front_mesh(mt, n_nodes - 1);
   EXPECT_EQ(drain.triangles.size(), b.stats.drain_triangles) << name;
@@ -199,6 +216,18 @@ INSTANTIATE_TEST_SUITE_P(Meshes, BuildMtData,
                            }
                            return n;
                          });
+
+// The open ChineseDragon (two holes of 3 edges) with its holes filled (--fill-holes): the same
+// checks as the closed meshes, on the closed genus-0 surface, except that 3 of the 74,022
+// triangles of its root (the restricted Delaunay triangulation of the finest level, around one
+// sample where grazing triangles were re-oriented) have a minimum angle of 26.3-27.1 degrees,
+// below the bound: the known gap of docs/build-mt.md. No more may appear.
+TEST(BuildMtDataFilled, ChineseDragonWithItsHolesFilled) {
+  HPDSMT_REQUIRE_DATA(path, "ChineseDragon-10kv.off");
+  const LoadedSurface s = load_closed_surface(path, /*fill_holes=*/true);
+  ASSERT_EQ(s.holes.holes.size(), 2u);
+  (void)check_build(s.mesh, sample_hierarchy(s.mesh, {}), Expect{0, 400, 3}, "ChineseDragon-10kv.off");
+}
 
 // Topology recovery (§6.2): at a finest radius well above the local feature size the RDT of
 // kitten (genus 1) and fertility (genus 4) has non-manifold edges; without recovery the build
