@@ -323,6 +323,8 @@ void TriangleMesh::wire_split(Face f, Face f1, Face f2, Halfedge h0, Halfedge ta
                               Vertex v) {
   const Halfedge h1 = next(h0);  // b -> c (h0 = a -> b still links to it)
   const Halfedge h2 = next(h1);  // c -> a
+  face_halfedge_[f1.idx] = h1;
+  face_halfedge_[f2.idx] = h2;
   // For x in {a, b, c}: t_x = v -> x, and its twin f_x = x -> v.
   const Halfedge fa = opposite(ta);
   const Halfedge fb = opposite(tb);
@@ -352,24 +354,16 @@ void TriangleMesh::wire_split(Face f, Face f1, Face f2, Halfedge h0, Halfedge ta
 }
 
 Vertex TriangleMesh::split(Face f, const Vec3& p) {
-  const Halfedge h0 = halfedge(f);  // a -> b
-  const Halfedge h1 = next(h0);     // b -> c
-  const Halfedge h2 = next(h1);     // c -> a
-  const Vertex a = from_vertex(h0);
-  const Vertex b = to_vertex(h0);
-  const Vertex c = to_vertex(h1);
+  const auto [a, b, c] = vertices(f);  // from halfedge(f) = a -> b
   const Vertex v = add_vertex(p);
-
-  // For x in {a, b, c}: t_x = v -> x, and its twin f_x = x -> v.
+  // For x in {a, b, c}: t_x = v -> x.
   const Halfedge ta = new_edge(v, a);
   const Halfedge tb = new_edge(v, b);
   const Halfedge tc = new_edge(v, c);
-
   const auto f1 = Face(n_faces());
   const auto f2 = Face(n_faces() + 1);
-  face_halfedge_.push_back(h1);
-  face_halfedge_.push_back(h2);
-  wire_split(f, f1, f2, h0, ta, tb, tc, v);
+  face_halfedge_.resize(face_halfedge_.size() + 2);
+  wire_split(f, f1, f2, halfedge(f), ta, tb, tc, v);
   return v;
 }
 
@@ -393,12 +387,7 @@ void TriangleMesh::split_all_faces() {
   const auto split_range = [&](const tbb::blocked_range<std::uint32_t>& r) {
     for (std::uint32_t i = r.begin(); i != r.end(); ++i) {
       const Face f(i);
-      const Halfedge h0 = halfedge(f);  // a -> b
-      const Halfedge h1 = next(h0);     // b -> c
-      const Halfedge h2 = next(h1);     // c -> a
-      const Vertex a = from_vertex(h0);
-      const Vertex b = to_vertex(h0);
-      const Vertex c = to_vertex(h1);
+      const auto [a, b, c] = vertices(f);  // from halfedge(f) = a -> b
       const Vertex v(nv + i);
       points_[v.idx] = (position(a) + position(b) + position(c)) / 3.0;  // face_centroid
       const Halfedge ta(nh + 6 * i);  // v -> a, then v -> b and v -> c (new_edge's order)
@@ -413,11 +402,7 @@ void TriangleMesh::split_all_faces() {
       to_vertex_[fb.idx] = v;
       to_vertex_[tc.idx] = c;
       to_vertex_[fc.idx] = v;
-      const Face f1(nf + 2 * i);
-      const Face f2(nf + 2 * i + 1);
-      face_halfedge_[f1.idx] = h1;
-      face_halfedge_[f2.idx] = h2;
-      wire_split(f, f1, f2, h0, ta, tb, tc, v);
+      wire_split(f, Face(nf + 2 * i), Face(nf + 2 * i + 1), halfedge(f), ta, tb, tc, v);
     }
   };
   tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, nf, 4096), split_range);

@@ -188,7 +188,8 @@ class TriangleMesh {
  private:
   Halfedge new_edge(Vertex from, Vertex to);
   // The links of a face split: f = (a, b, c) with h0 = a -> b becomes f, f1, f2 around v,
-  // with the new edges ta = v -> a, tb = v -> b, tc = v -> c (split() and split_all_faces()).
+  // with the new edges ta = v -> a, tb = v -> b, tc = v -> c (split() and split_all_faces()); it
+  // sets the three faces' halfedges and v's (face_halfedge_ must already hold f1 and f2).
   void wire_split(Face f, Face f1, Face f2, Halfedge h0, Halfedge ta, Halfedge tb, Halfedge tc, Vertex v);
   void link(Halfedge h, Halfedge n) {
     next_[h.idx] = n;
