@@ -89,7 +89,7 @@ int run_info(const InfoArgs& args) {
   } else {
     std::printf("hpdsmt input           refused by build:\n");
     for (const auto& v : violations) std::printf("  - %s\n", v.c_str());
-    if (violations.size() == 1 && t.boundary_edges > 0) {
+    if (t.only_holes_violate()) {
       std::printf("  (build and sample take it with --fill-holes)\n");
     }
   }

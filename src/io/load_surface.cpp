@@ -4,7 +4,6 @@
 #include <string>
 
 #include "hpdsmt/io/mesh_io.h"
-#include "hpdsmt/mesh/exceptions.h"
 
 namespace hpdsmt {
 
@@ -14,17 +13,12 @@ LoadedSurface load_closed_surface(const std::filesystem::path& file, bool fill_h
   HoleFillingReport holes;
   if (fill_holes && topology.boundary_edges > 0) {
     holes = hpdsmt::fill_holes(soup, file.string());
-    require_closed_manifold(analyze_topology(soup), file.string() + " (after filling " +
-                                                        std::to_string(holes.holes.size()) + " holes)");
-  } else if (!fill_holes && topology.boundary_edges > 0 && topology.contract_violations().size() == 1) {
-    // Holes are the only problem: say how to go on.
-    try {
-      require_closed_manifold(topology, file.string());
-    } catch (const TopologyError& e) {
-      throw TopologyError(std::string(e.what()) + " (--fill-holes fills the holes)");
-    }
+    require_closed_manifold(analyze_topology(soup),
+                            file.string() + " (after filling " + std::to_string(holes.holes.size()) + " holes)");
   } else {
-    require_closed_manifold(topology, file.string());
+    // When holes are the only problem, the message says how to go on.
+    require_closed_manifold(topology, file.string(),
+                            topology.only_holes_violate() ? "--fill-holes fills the holes" : "");
   }
   const std::size_t dropped = remove_isolated_vertices(soup);
   return {TriangleMesh::from_soup(soup), topology, dropped, std::move(holes)};

@@ -348,12 +348,13 @@ std::size_t remove_isolated_vertices(TriangleSoup& soup) {
   return nv - next;
 }
 
-void require_closed_manifold(const TopologyReport& report, const std::string& what) {
+void require_closed_manifold(const TopologyReport& report, const std::string& what, const std::string& hint) {
   const std::vector<std::string> problems = report.contract_violations();
   if (problems.empty()) return;
   std::ostringstream msg;
   msg << what << ": not a closed, connected, oriented 2-manifold: ";
   for (std::size_t i = 0; i < problems.size(); ++i) msg << (i > 0 ? "; " : "") << problems[i];
+  if (!hint.empty()) msg << " (" << hint << ")";
   throw TopologyError(msg.str());
 }
 

@@ -53,6 +53,9 @@ struct TopologyReport {
   /// Human-readable list of what breaks the contract (empty when it holds), e.g.
   /// "12 boundary edges in 1 loop, first at vertex 4711".
   [[nodiscard]] std::vector<std::string> contract_violations() const;
+  /// True when the only breach of the contract is a boundary: holes that hole filling
+  /// (mesh/hole_filling.h, `--fill-holes`) can close.
+  [[nodiscard]] bool only_holes_violate() const { return boundary_edges > 0 && contract_violations().size() == 1; }
 };
 
 /// Analyzes any soup (non-manifold, open, inconsistent); never throws on bad topology.
@@ -69,7 +72,8 @@ std::size_t remove_isolated_vertices(TriangleSoup& soup);
 [[nodiscard]] std::optional<std::size_t> orient_consistently(TriangleSoup& soup);
 
 /// Throws TopologyError naming `what` (e.g. the file) and every contract violation when the
-/// soup is not a closed, connected, consistently oriented 2-manifold.
-void require_closed_manifold(const TopologyReport& report, const std::string& what);
+/// soup is not a closed, connected, consistently oriented 2-manifold; a non-empty `hint` (how
+/// to go on) ends the message in parentheses.
+void require_closed_manifold(const TopologyReport& report, const std::string& what, const std::string& hint = {});
 
 }  // namespace hpdsmt
