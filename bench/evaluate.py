@@ -43,6 +43,13 @@ MESHES = [
 # --fill-holes, the same deterministic filling, so every method gets the same closed input; the
 # scores are taken against the file as it is.
 OPEN_MESHES = {"ChineseDragon-10kv.off"}
+
+
+def fill_args(input_path):
+    """The flag hpdsmt build and the peers read an open mesh with (none for a closed one)."""
+    return ["--fill-holes"] if Path(input_path).name in OPEN_MESHES else []
+
+
 SEED_NAMES = {"bunny00": "Bunny", "fertility": "Fertility", "ChineseDragon-10kv": "Chinese Dragon"}  # rows of the seed's Table 1
 METHODS = ["HPDS-MT", "EMS", "LT", "REMESH", "AIP"]
 COLUMNS = ["dataset", "method", "triangles", "min_angle_min", "min_angle_mean", "min_angle_sd",
@@ -202,9 +209,7 @@ class Evaluation:
         if self.a.reuse_mt and hmt.exists() and info.exists():
             log(f"reusing {hmt} (--reuse-mt)")
             return hmt, json.loads(info.read_text())
-        cmd = [self.hpdsmt, "build", input_path, "-o", hmt, "--json", "-q"]
-        if Path(input_path).name in OPEN_MESHES:
-            cmd.append("--fill-holes")
+        cmd = [self.hpdsmt, "build", input_path, "-o", hmt, "--json", "-q", *fill_args(input_path)]
         if ratio is not None:
             cmd += ["--ratio", str(ratio)]
         j, wall, rss = run_json(cmd)
@@ -218,9 +223,7 @@ class Evaluation:
         return {"report": j, "wall_seconds": wall, "peak_rss_mb": rss}
 
     def peer(self, method, input_path, out, n):
-        cmd = [self.peers, method, input_path, "-o", out, "-n", str(n)]
-        if Path(input_path).name in OPEN_MESHES:
-            cmd.append("--fill-holes")
+        cmd = [self.peers, method, input_path, "-o", out, "-n", str(n), *fill_args(input_path)]
         j, wall, rss = run_json(cmd)
         j["wall_seconds"] = wall
         j["process_peak_rss_mb"] = rss
@@ -234,40 +237,25 @@ class Evaluation:
         if abs_file.exists():
             abs_file.unlink()
         lo, hi = n, n
-        mlx.write_text(f"""<!DOCTYPE FilterScript>
-<FilterScript>
- <filter name="Iso Parametrization: Main">
-  <Param type="RichInt" value="{lo}" name="targetAbstractMinFaceNum"/>
-  <Param type="RichInt" value="{hi}" name="targetAbstractMaxFaceNum"/>
-  <Param type="RichEnum" value="0" name="stopCriteria" enum_cardinality="4" enum_val0="Best Heuristic" enum_val1="Area + Angle" enum_val2="Regularity" enum_val3="L2"/>
-  <Param type="RichInt" value="1" name="convergenceSpeed"/>
-  <Param type="RichBool" value="true" name="DoubleStep"/>
-  <Param type="RichString" value="" name="AbsLoadName"/>
-  <Param type="RichString" value="{abs_file.resolve()}" name="AbsSaveName"/>
- </filter>
-</FilterScript>
-""")
+        mlx.write_text(mlx_script(aip_main_filter(lo, hi, abs_file.resolve())))
         env = dict(os.environ, QT_QPA_PLATFORM="offscreen")
         cmd = ["xvfb-run", "-a", "-s", "-screen 0 1024x768x24", "meshlabserver", "-i",
                Path(input_path).resolve(), "-s", mlx.resolve()]
-        # meshlabserver 2020.09 sometimes exits 255 a few seconds into this filter (seen at
-        # bunny00's 738 count, and on fertility in bench/param_aip.py: 1 of 3 runs by hand; the
-        # same script then runs to the end): up to three retries while a run fails within two
-        # minutes. The failed attempts are reported with the result.
-        failures = []
-        for attempt in (1, 2, 3, 4):
-            try:
-                _, wall, rss, code, err = run(cmd, env=env, timeout=self.a.aip_timeout, check=False)
-            except Exception as e:  # noqa: BLE001
-                return {"error": f"meshlabserver could not run: {e}"}
-            if code == 0 and abs_file.exists():
-                break
-            failures.append(f"attempt {attempt}: exit {code} after {wall:.0f} s")
-            if wall > 120:
-                break
-        if code != 0 or not abs_file.exists():
+        last = {}
+
+        def attempt():
+            _, last["wall"], last["rss"], code, last["err"] = run(cmd, env=env, timeout=self.a.aip_timeout,
+                                                                  check=False)
+            return code == 0 and abs_file.exists(), code, last["wall"]
+
+        try:
+            ok, failures = retry_meshlab(attempt)
+        except Exception as e:  # noqa: BLE001
+            return {"error": f"meshlabserver could not run: {e}"}
+        wall, rss = last["wall"], last["rss"]
+        if not ok:
             return {"error": f"meshlabserver failed ({'; '.join(failures)}), no abstract mesh written; "
-                             f"stderr tail: {err.strip()[-300:]}", "wall_seconds": wall}
+                             f"stderr tail: {last['err'].strip()[-300:]}", "wall_seconds": wall}
         faces = abs_to_off(abs_file, out_off)
         return {"triangles": faces, "wall_seconds": wall, "seconds": wall, "peak_rss_mb": rss,
                 "command": cmd_text(cmd), "range": [lo, hi], "failed_attempts": failures}
@@ -390,6 +378,42 @@ class Evaluation:
                 hmt, b = self.build(name, input_path, ratio=None if c == 0.95 else c, tag=tag)
             out.append({"ratio": c, "hmt": str(hmt), "build": b})
         self.results["fig10_ratios"] = {"mesh": name, "builds": out}
+
+
+def aip_main_filter(min_faces, max_faces, abs_file):
+    """The mlx block of MeshLab's "Iso Parametrization: Main" as every AIP run here uses it (Best
+    Heuristic, the abstract domain written to abs_file); bench/param_aip.py uses it too."""
+    return f""" <filter name="Iso Parametrization: Main">
+  <Param type="RichInt" value="{min_faces}" name="targetAbstractMinFaceNum"/>
+  <Param type="RichInt" value="{max_faces}" name="targetAbstractMaxFaceNum"/>
+  <Param type="RichEnum" value="0" name="stopCriteria" enum_cardinality="4" enum_val0="Best Heuristic" enum_val1="Area + Angle" enum_val2="Regularity" enum_val3="L2"/>
+  <Param type="RichInt" value="1" name="convergenceSpeed"/>
+  <Param type="RichBool" value="true" name="DoubleStep"/>
+  <Param type="RichString" value="" name="AbsLoadName"/>
+  <Param type="RichString" value="{abs_file}" name="AbsSaveName"/>
+ </filter>
+"""
+
+
+def mlx_script(*filters):
+    return "<!DOCTYPE FilterScript>\n<FilterScript>\n" + "".join(filters) + "</FilterScript>\n"
+
+
+def retry_meshlab(attempt):
+    """meshlabserver 2020.09 sometimes exits 255 a few seconds into the Iso Parametrization
+    filter (seen at bunny00's 738 count, and on fertility in bench/param_aip.py; the same script
+    then runs to the end): up to three retries while a run fails within two minutes.
+    attempt() runs once and returns (succeeded, exit code, seconds). Returns (succeeded, the
+    failed attempts as text), reported with the result."""
+    failures = []
+    for k in (1, 2, 3, 4):
+        ok, code, seconds = attempt()
+        if ok:
+            return True, failures
+        failures.append(f"attempt {k}: exit {code} after {seconds:.0f} s")
+        if seconds > 120:
+            break
+    return False, failures
 
 
 def cmd_text(cmd):

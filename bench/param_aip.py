@@ -30,7 +30,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "bench"))
-from evaluate import git  # noqa: E402  (one git helper for the bench scripts)
+from evaluate import aip_main_filter, git, mlx_script, retry_meshlab  # noqa: E402  (shared with evaluate.py)
 FILES = {"bunny00": "bunny00.off", "kitten": "kitten.off", "fertility": "fertility.off", "elephant": "elephant.off"}
 SAMPLING_RATE = 5   # AIP remeshing: 3 F (rate - 1)^2 triangles
 OURS_K = 7          # ours: K^2 F triangles
@@ -46,22 +46,11 @@ def run(cmd, **kw):
 
 
 def mlx_text(faces, abs_file):
-    return f"""<!DOCTYPE FilterScript>
-<FilterScript>
- <filter name="Iso Parametrization: Main">
-  <Param type="RichInt" value="{faces}" name="targetAbstractMinFaceNum"/>
-  <Param type="RichInt" value="{faces}" name="targetAbstractMaxFaceNum"/>
-  <Param type="RichEnum" value="0" name="stopCriteria" enum_cardinality="4" enum_val0="Best Heuristic" enum_val1="Area + Angle" enum_val2="Regularity" enum_val3="L2"/>
-  <Param type="RichInt" value="1" name="convergenceSpeed"/>
-  <Param type="RichBool" value="true" name="DoubleStep"/>
-  <Param type="RichString" value="" name="AbsLoadName"/>
-  <Param type="RichString" value="{abs_file}" name="AbsSaveName"/>
- </filter>
- <filter name="Iso Parametrization Remeshing">
+    return mlx_script(aip_main_filter(faces, faces, abs_file),
+                      f""" <filter name="Iso Parametrization Remeshing">
   <Param type="RichInt" value="{SAMPLING_RATE}" name="SamplingRate"/>
  </filter>
-</FilterScript>
-"""
+""")
 
 
 def aip_command(mesh, d):
@@ -80,19 +69,14 @@ def run_aip(mesh, faces, d, reuse):
         log(f"reusing {d} (--reuse-aip)")
     else:
         (d / "aip.mlx").write_text(text)
-        # meshlabserver 2020.09 sometimes exits 255 early in this filter (bench/evaluate.py):
-        # up to three retries while a run fails within two minutes.
-        for attempt in (1, 2, 3, 4):
+        def attempt():
             log("+", " ".join(shlex.quote(str(c)) for c in cmd))
             t0 = time.monotonic()
             with open(d / "stdout.txt", "w") as out, open(d / "stderr.txt", "w") as err:
                 code = subprocess.run([str(c) for c in cmd], stdout=out, stderr=err).returncode
-            failures.append(f"attempt {attempt}: exit {code} after {time.monotonic() - t0:.0f} s")
-            if code == 0 and (d / "aip_remesh.off").exists():
-                failures.pop()
-                break
-            if time.monotonic() - t0 > 120:
-                break
+            return code == 0 and (d / "aip_remesh.off").exists(), code, time.monotonic() - t0
+
+        _, failures = retry_meshlab(attempt)  # bench/evaluate.py: meshlabserver's early exits
     stdout = (d / "stdout.txt").read_text(errors="replace")
     if not (d / "aip_remesh.off").exists():
         return {"error": "; ".join(failures) or "no output", "command": " ".join(shlex.quote(str(c)) for c in cmd),
