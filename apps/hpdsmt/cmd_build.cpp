@@ -59,6 +59,7 @@ int run_build(BuildArgs& args) {
                      {"dense_steps", args.build.dense_subdivisions},
                      {"refinement_levels", args.build.refinement_levels},
                      {"recovery_rounds", args.build.topology_recovery_rounds},
+                     {"root_repair_rounds", args.build.root_repair_rounds},
                      {"conflicts_stay_in_clustering", args.build.conflicts_stay_in_clustering},
                      {"fill_holes", args.fill_holes}};
   if (args.fill_holes) meta["hole_filling"] = hole_filling_json(surface.holes);
@@ -70,6 +71,9 @@ int run_build(BuildArgs& args) {
   meta["topology_recovery"] = {{"levels_added", s.recovery_rounds},
                                {"points_inserted", s.recovery_inserted},
                                {"reoriented_triangles", s.reoriented_triangles}};
+  meta["root_repair"] = {{"outside_bounds_before", s.root_outside_bounds_before},
+                         {"dropped_samples", s.root_dropped_samples},
+                         {"outside_bounds_after", s.root_outside_bounds_after}};
   meta["removed"] = s.removed;
   meta["kept"] = {{"mismatch", s.kept_mismatch},
                   {"not_disk", s.kept_not_disk},
@@ -127,6 +131,11 @@ int run_build(BuildArgs& args) {
               "topology %zu, shape %zu)\n",
               s.samples, sampling.levels.size(), sampling.coarsest_radius, sampling.finest_radius, s.removed,
               s.samples - s.removed, s.kept_mismatch, s.kept_not_disk, s.kept_topology, s.kept_shape);
+  if (s.root_outside_bounds_before > 0) {
+    std::printf("root repair: RDT of the finest level had %zu triangles outside the shape bounds; %zu finest-level "
+                "samples dropped, %zu left\n",
+                s.root_outside_bounds_before, s.root_dropped_samples, s.root_outside_bounds_after);
+  }
   std::printf("MT: %zu nodes, %zu arcs, %zu triangles; root %zu triangles, drain %zu triangles\n",
               built.mt.nodes.size(), built.mt.arcs.size(), built.mt.triangles.size(), s.root_triangles,
               s.drain_triangles);
@@ -169,6 +178,11 @@ Runner add_build_command(CLI::App& app) {
                   "triangulation is not homeomorphic to the input (0: refuse such an input)")
       ->default_val(8)
       ->check(CLI::Range(0, 32));
+  sub->add_option("--root-repair-rounds", args->build.root_repair_rounds,
+                  "Rounds of dropping finest-level samples at which the finest level's restricted Delaunay "
+                  "triangulation breaks the shape bounds (sharp creases; 0: keep them all)")
+      ->default_val(4)
+      ->check(CLI::Range(0, 16));
   sub->add_option("--refinement-levels", args->build.refinement_levels,
                   "n_r: cluster refinement steps allowed per removal (§6.4.1; 0: none)")
       ->default_val(4)

@@ -443,6 +443,19 @@ std::vector<Tri> delaunay_triangles_near(const Clustering& c, const std::vector<
   return out;
 }
 
+// The shape bounds of Proposition 4 for a radius ratio, with the tolerances of the checks.
+struct ShapeBounds {
+  explicit ShapeBounds(double ratio)
+      : aspect(aspect_ratio_bound(ratio) * (1.0 + 1e-9)),
+        min_angle(min_angle_bound_degrees(ratio) - 1e-9),
+        max_angle(max_angle_bound_degrees(ratio) + 1e-9) {}
+  [[nodiscard]] bool holds(const Vec3& a, const Vec3& b, const Vec3& c) const {
+    return aspect_ratio(a, b, c) <= aspect && min_angle_degrees(a, b, c) >= min_angle &&
+           max_angle_degrees(a, b, c) <= max_angle;
+  }
+  double aspect, min_angle, max_angle;
+};
+
 // Directed boundary edges of a triangle set: edges whose reverse is not in the set, sorted.
 std::vector<std::pair<std::uint32_t, std::uint32_t>> boundary_edges(const std::vector<Tri>& tris) {
   using DirectedEdge = std::pair<std::uint32_t, std::uint32_t>;
@@ -545,8 +558,77 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     points.clear();
     for (const Sample& s : recovered) points.push_back(s.position);
   }
+  // Root repair: finest-level samples at which RDT(P_h) breaks the shape bounds (a sharp
+  // crease, where the smooth-surface argument of Proposition 4 does not apply) are dropped,
+  // while that lowers the count and keeps T_0 homeomorphic. Any set between P_{h-1} and P_h
+  // is still an LR-PDS with alpha = r_h and beta = r_{h-1} (P_{h-1} covers at r_{h-1}; a
+  // subset keeps the separation), i.e. what the graded prefixes of level h already are, so
+  // the bounds of Propositions 4 and 6 that the MT records are unchanged.
+  std::vector<Sample> repaired;  // the samples without the dropped ones, when some were
+  const ShapeBounds shape_bounds(sampling.ratio);
+  {
+    const std::vector<Sample>& given = recovered.empty() ? sampling.samples : recovered;
+    const auto outside = [&](const RestrictedDelaunayResult& r, const std::vector<Vec3>& at) {
+      std::vector<std::uint32_t> bad;
+      for (std::uint32_t i = 0; i < r.triangulation.triangles.size(); ++i) {
+        const Triangle& t = r.triangulation.triangles[i];
+        if (!shape_bounds.holds(at[t[0]], at[t[1]], at[t[2]])) bad.push_back(i);
+      }
+      return bad;
+    };
+    std::vector<std::uint32_t> bad = outside(rdt, points);
+    stats.root_outside_bounds_before = bad.size();
+    const std::uint32_t finest = sampling.levels.empty() ? 0 : sampling.levels.back().level;
+    // Recovery levels rest on the whole of P_h being there: no repair after a recovery.
+    for (int round = 0; recovered.empty() && !bad.empty() && round < options.root_repair_rounds; ++round) {
+      const std::vector<Sample>& now = repaired.empty() ? given : repaired;
+      // Each bad triangle's finest-level corner shared by most bad triangles (ties: lowest index).
+      std::vector<std::uint32_t> count(now.size(), 0);
+      for (const std::uint32_t i : bad) {
+        for (const std::uint32_t v : rdt.triangulation.triangles[i]) {
+          if (now[v].level == finest) ++count[v];
+        }
+      }
+      std::vector<char> drop(now.size(), 0);
+      std::size_t dropped = 0;
+      for (const std::uint32_t i : bad) {
+        const Triangle& t = rdt.triangulation.triangles[i];
+        if (std::any_of(t.begin(), t.end(), [&](std::uint32_t v) { return drop[v] != 0; })) continue;
+        std::uint32_t best = none;
+        for (const std::uint32_t v : t) {
+          if (count[v] > 0 && (best == none || count[v] > count[best] || (count[v] == count[best] && v < best))) {
+            best = v;
+          }
+        }
+        if (best != none) {
+          drop[best] = 1;
+          ++dropped;
+        }
+      }
+      if (dropped == 0) break;
+      std::vector<Sample> fewer;
+      std::vector<Vec3> fewer_points;
+      fewer.reserve(now.size() - dropped);
+      fewer_points.reserve(now.size() - dropped);
+      for (std::uint32_t v = 0; v < now.size(); ++v) {
+        if (drop[v] != 0) continue;
+        fewer.push_back(now[v]);
+        fewer_points.push_back(now[v].position);
+      }
+      RestrictedDelaunayResult attempt = restricted_delaunay(input, fewer_points);
+      std::vector<std::uint32_t> attempt_bad = outside(attempt, fewer_points);
+      if (!attempt.homeomorphic_candidate || attempt_bad.size() >= bad.size()) break;
+      stats.root_dropped_samples += dropped;
+      repaired = std::move(fewer);
+      points = std::move(fewer_points);
+      rdt = std::move(attempt);
+      bad = std::move(attempt_bad);
+    }
+    stats.root_outside_bounds_after = bad.size();
+  }
   stats.reoriented_triangles = rdt.reoriented_triangles;
-  const std::vector<Sample>& samples = recovered.empty() ? sampling.samples : recovered;
+  const std::vector<Sample>& samples =
+      !repaired.empty() ? repaired : (recovered.empty() ? sampling.samples : recovered);
   const auto n = static_cast<std::uint32_t>(samples.size());
   stats.samples = n;
   for (const Sample& s : samples) {
@@ -625,17 +707,9 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   for (const Tri& t : initial) current.add(mt, t, 0);
   stats.root_triangles = mt.triangles.size();
 
-  const double bound = aspect_ratio_bound(sampling.ratio) * (1.0 + 1e-9);
-  const double min_angle = min_angle_bound_degrees(sampling.ratio);
-  const double max_angle = max_angle_bound_degrees(sampling.ratio);
   const auto shape_ok = [&](const std::vector<Tri>& tris) {
-    return std::all_of(tris.begin(), tris.end(), [&](const Tri& t) {
-      const Vec3& a = points[t[0]];
-      const Vec3& b = points[t[1]];
-      const Vec3& c = points[t[2]];
-      return aspect_ratio(a, b, c) <= bound && min_angle_degrees(a, b, c) >= min_angle - 1e-9 &&
-             max_angle_degrees(a, b, c) <= max_angle + 1e-9;
-    });
+    return std::all_of(tris.begin(), tris.end(),
+                       [&](const Tri& t) { return shape_bounds.holds(points[t[0]], points[t[1]], points[t[2]]); });
   };
   enum class Verdict { accepted, not_disk, topology, shape };
   // The new triangles T_j = Cl(D_{w-1} - D_w) around the old cell `moved` of p_w, and the

@@ -218,15 +218,42 @@ INSTANTIATE_TEST_SUITE_P(Meshes, BuildMtData,
                          });
 
 // The open ChineseDragon (two holes of 3 edges) with its holes filled (--fill-holes): the same
-// checks as the closed meshes, on the closed genus-0 surface, except that 3 of the 74,022
-// triangles of its root (the restricted Delaunay triangulation of the finest level, around one
-// sample where grazing triangles were re-oriented) have a minimum angle of 26.3-27.1 degrees,
-// below the bound: the known gap of docs/build-mt.md. No more may appear.
+// checks as the closed meshes, on the closed genus-0 surface. The restricted Delaunay
+// triangulation of its finest level has 3 triangles below the angle bound at one sample on a
+// sharp crease (docs/build-mt.md, "Where the root breaks the bounds"); root repair drops that
+// sample, and then no triangle of the MT, root included, is outside the bounds.
 TEST(BuildMtDataFilled, ChineseDragonWithItsHolesFilled) {
   HPDSMT_REQUIRE_DATA(path, "ChineseDragon-10kv.off");
   const LoadedSurface s = load_closed_surface(path, /*fill_holes=*/true);
   ASSERT_EQ(s.holes.holes.size(), 2u);
-  (void)check_build(s.mesh, sample_hierarchy(s.mesh, {}), Expect{0, 400, 3}, "ChineseDragon-10kv.off");
+  const SamplingResult sampling = sample_hierarchy(s.mesh, {});
+  // Without the repair the finest level's RDT has triangles outside the bounds ...
+  std::vector<Vec3> points;
+  for (const Sample& x : sampling.samples) points.push_back(x.position);
+  const RestrictedDelaunayResult plain = restricted_delaunay(s.mesh, points);
+  ASSERT_TRUE(plain.homeomorphic_candidate);
+  const std::size_t plain_bad = count_bound_violations(plain.triangulation, sampling.ratio).violating_triangles;
+  EXPECT_GT(plain_bad, 0u);
+  // ... and with it (the default) the whole MT is inside them.
+  const BuildResult b = check_build(s.mesh, sampling, Expect{0, 400, 0}, "ChineseDragon-10kv.off");
+  EXPECT_EQ(b.stats.root_outside_bounds_before, plain_bad);
+  EXPECT_EQ(b.stats.root_outside_bounds_after, 0u);
+  EXPECT_GT(b.stats.root_dropped_samples, 0u);
+  // The MT's samples are the sampling's in graded order, less the dropped ones, which are all
+  // finest-level samples.
+  ASSERT_EQ(b.mt.samples.size() + b.stats.root_dropped_samples, sampling.samples.size());
+  const std::uint32_t finest = sampling.levels.back().level;
+  std::size_t k = 0;
+  std::size_t dropped_finest = 0;
+  for (const Sample& x : sampling.samples) {
+    if (k < b.mt.samples.size() && b.mt.samples[k].position == x.position) {
+      ++k;
+    } else if (x.level == finest) {
+      ++dropped_finest;
+    }
+  }
+  EXPECT_EQ(k, b.mt.samples.size());
+  EXPECT_EQ(dropped_finest, b.stats.root_dropped_samples);
 }
 
 // Topology recovery (§6.2): at a finest radius well above the local feature size the RDT of

@@ -44,6 +44,10 @@ struct BuildOptions {
   /// Topology recovery (§6.2): finer levels tried when RDT(P_h) is not homeomorphic to the
   /// input (topology_recovery.h); 0 refuses such an input instead.
   int topology_recovery_rounds = 8;
+  /// Root repair: rounds of dropping the finest-level samples at which RDT(P_h) has
+  /// triangles outside the shape bounds (a sharp crease); 0 keeps P_h whole. See
+  /// docs/build-mt.md, "Where the root breaks the bounds".
+  int root_repair_rounds = 4;
   ProgressCallback progress;
 };
 
@@ -54,6 +58,9 @@ struct BuildStats {
   /// T_0's triangles whose normal-based orientation was flipped to their neighbours' (see
   /// RestrictedDelaunayResult::reoriented_triangles)
   std::size_t reoriented_triangles = 0;
+  std::size_t root_outside_bounds_before = 0;  ///< RDT(P_h)'s triangles outside the shape bounds
+  std::size_t root_dropped_samples = 0;        ///< finest-level samples dropped by root repair
+  std::size_t root_outside_bounds_after = 0;   ///< those left in T_0's RDT after it
   std::size_t dense_vertices = 0;
   std::size_t dense_triangles = 0;
   std::size_t removed = 0;
