@@ -43,9 +43,10 @@ int run_build(BuildArgs& args) {
   args.sampling.progress = bar.callback();
   args.build.progress = bar.callback();
   (void)reset_peak_rss();
-  const SamplingResult sampling = sample_hierarchy(surface.mesh, args.sampling);
+  const SamplingResult sampling =
+      naming_input(args.input, [&] { return sample_hierarchy(surface.mesh, args.sampling); });
   const std::size_t peak_sampling = peak_rss_bytes();
-  BuildResult built = build_mt(surface.mesh, sampling, args.build);
+  BuildResult built = naming_input(args.input, [&] { return build_mt(surface.mesh, sampling, args.build); });
   bar.finish();
   const std::string problem = check_mt(built.mt);
   if (!problem.empty()) throw hpdsmt::Error("the MT failed its own check: " + problem);

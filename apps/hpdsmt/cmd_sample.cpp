@@ -32,7 +32,7 @@ int run_sample(SampleArgs& args) {
   const TriangleMesh& mesh = surface.mesh;
   ProgressBar bar(!args.quiet);
   args.options.progress = bar.callback();
-  const SamplingResult r = sample_hierarchy(mesh, args.options);
+  const SamplingResult r = naming_input(args.input, [&] { return sample_hierarchy(mesh, args.options); });
   bar.finish();
 
   // One PLY vertex per sample, graded order, coarse to fine.

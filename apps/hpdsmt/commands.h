@@ -8,6 +8,9 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+
+#include "hpdsmt/mesh/exceptions.h"
 
 namespace hpdsmt::cli {
 
@@ -22,6 +25,19 @@ Runner add_param_command(CLI::App& app);
 
 /// Fields every --json report carries: tool version and the input's hash.
 nlohmann::json report_header(const std::string& command, const std::string& input_file);
+
+/// Runs f(); a TopologyError or InvalidArgument it throws (an input the algorithm refuses)
+/// comes out with the input file named first.
+template <class F>
+auto naming_input(const std::string& file, F&& f) -> decltype(std::forward<F>(f)()) {
+  try {
+    return std::forward<F>(f)();
+  } catch (const TopologyError& e) {
+    throw TopologyError(file + ": " + e.what());
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(file + ": " + e.what());
+  }
+}
 
 /// Prints JSON to stdout with a trailing newline.
 void print_json(const nlohmann::json& j);

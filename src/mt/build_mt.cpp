@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <bit>
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <queue>
 #include <span>
 #include <sstream>
@@ -456,6 +458,29 @@ struct ShapeBounds {
   double aspect, min_angle, max_angle;
 };
 
+// The edges across which the surface turns (the angle between the two faces' normals) by
+// more than `degrees`, the smallest vertex index among them and the largest turn.
+struct SharpCreases {
+  std::size_t edges = 0;
+  std::uint32_t first_vertex = none;
+  double max_turn_degrees = 0.0;
+};
+SharpCreases sharp_creases(const TriangleMesh& mesh, double degrees) {
+  SharpCreases out;
+  const double limit = std::cos(degrees * std::numbers::pi / 180.0);
+  for (const Edge e : mesh.edges()) {
+    const Face f = mesh.face(TriangleMesh::halfedge(e, 0));
+    const Face g = mesh.face(TriangleMesh::halfedge(e, 1));
+    if (!f.is_valid() || !g.is_valid()) continue;
+    const double c = dot(face_normal(mesh, f), face_normal(mesh, g));
+    if (!(c < limit - 1e-9)) continue;  // a right angle exactly (a box) is not counted
+    ++out.edges;
+    for (const Vertex v : mesh.vertices(e)) out.first_vertex = std::min(out.first_vertex, v.idx);
+    out.max_turn_degrees = std::max(out.max_turn_degrees, std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / std::numbers::pi);
+  }
+  return out;
+}
+
 // Directed boundary edges of a triangle set: edges whose reverse is not in the set, sorted.
 std::vector<std::pair<std::uint32_t, std::uint32_t>> boundary_edges(const std::vector<Tri>& tris) {
   using DirectedEdge = std::pair<std::uint32_t, std::uint32_t>;
@@ -553,6 +578,15 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
             << stats.recovery_inserted << " points inserted; still " << describe(rdt) << ")";
       }
       msg << ": try a smaller --finest-radius";
+      // The usual reason a smaller radius does not help: creases sharper than a right angle.
+      if (const SharpCreases sharp = sharp_creases(input, 90.0); sharp.edges > 0) {
+        msg << ". The input turns by more than 90 degrees across " << sharp.edges
+            << " edges (sharp creases, first at vertex " << sharp.first_vertex << ", up to "
+            << std::lround(sharp.max_turn_degrees)
+            << " degrees), where the restricted Delaunay triangulation of surface samples need not be a "
+               "surface at any radius: the method assumes a smooth surface (docs/build-mt.md, \"Sharp creases\"); "
+               "round those creases or remesh the input";
+      }
       throw TopologyError(msg.str());
     }
     points.clear();

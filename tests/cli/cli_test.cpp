@@ -4,6 +4,8 @@
 
 #include <unistd.h>
 
+#include <array>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -470,6 +472,74 @@ TEST(Cli, ParamWritesEveryOutputAndRefusesAnotherInput) {
     EXPECT_EQ(entry.path().filename().string().rfind("bad", 0), std::string::npos) << entry.path();
   }
   expect_no_temporaries(dir);
+}
+
+// A closed prism whose cross-section is an equilateral triangle: three creases where the
+// surface turns by 120 degrees. The restricted Delaunay triangulation of its samples is not
+// a surface at any radius (nor after topology recovery); the refusal names the file and the
+// creases, and nothing is written.
+TEST(Cli, BuildNamesSharpCreasesWhenTheRootIsNotASurface) {
+  const auto dir = hpdsmt::test::scratch_dir("cli_sharp");
+  hpdsmt::TriangleSoup prism;
+  const double pi = 3.14159265358979323846;
+  const std::array<hpdsmt::Vec3, 3> corner = {
+      hpdsmt::Vec3{0.0, 0.0, 0.0}, hpdsmt::Vec3{-std::sin(pi / 6), -std::cos(pi / 6), 0.0},
+      hpdsmt::Vec3{std::sin(pi / 6), -std::cos(pi / 6), 0.0}};
+  constexpr int n = 12;  // quads per unit length
+  constexpr double length = 1.5;
+  const int m = static_cast<int>(n * length);
+  const auto at = [&](int side, int s, int t) {  // point s along side `side`, t along the axis
+    const hpdsmt::Vec3& a = corner[static_cast<std::size_t>(side)];
+    const hpdsmt::Vec3& b = corner[static_cast<std::size_t>((side + 1) % 3)];
+    const hpdsmt::Vec3 p = a + (b - a) * (static_cast<double>(s) / n);
+    return hpdsmt::Vec3{p.x, p.y, length * t / m};
+  };
+  // Points: the sides' grid points (s < n: side k's s = n is side k+1's s = 0), then the caps' centres.
+  const auto index = [&](int side, int s, int t) {
+    if (s == n) {
+      side = (side + 1) % 3;
+      s = 0;
+    }
+    return static_cast<std::uint32_t>((t * 3 + side) * n + s);
+  };
+  for (int t = 0; t <= m; ++t) {
+    for (int side = 0; side < 3; ++side) {
+      for (int s = 0; s < n; ++s) prism.points.push_back(at(side, s, t));
+    }
+  }
+  const auto centre = [&](double z) { return hpdsmt::Vec3{0.0, -2.0 * std::cos(pi / 6) / 3.0, z}; };
+  const auto bottom = static_cast<std::uint32_t>(prism.points.size());
+  prism.points.push_back(centre(0.0));
+  prism.points.push_back(centre(length));
+  for (int side = 0; side < 3; ++side) {
+    for (int s = 0; s < n; ++s) {
+      for (int t = 0; t < m; ++t) {
+        const std::uint32_t a = index(side, s, t), b = index(side, s + 1, t);
+        const std::uint32_t c = index(side, s + 1, t + 1), d = index(side, s, t + 1);
+        prism.triangles.push_back({a, b, c});
+        prism.triangles.push_back({a, c, d});
+      }
+      prism.triangles.push_back({bottom, index(side, s + 1, 0), index(side, s, 0)});
+      prism.triangles.push_back({bottom + 1, index(side, s, m), index(side, s + 1, m)});
+    }
+  }
+  const auto file = dir / "prism.off";
+  hpdsmt::write_off(prism, file);
+  const hpdsmt::TopologyReport topo = hpdsmt::analyze_topology(prism);
+  ASSERT_TRUE(topo.is_closed_connected_oriented_manifold());
+  ASSERT_EQ(topo.genus, 0);
+  const auto out = dir / "prism.hmt";
+  const RunResult r = run("build " + quoted(file) + " -o " + quoted(out) + " --finest-radius 0.05 -q");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.err.find("prism.off: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not homeomorphic"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("turns by more than 90 degrees across " + std::to_string(3 * m) + " edges"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+  }
 }
 
 TEST(Cli, FillHolesOnRequestForBuildSampleAndParam) {
