@@ -165,7 +165,7 @@ Runner add_build_command(CLI::App& app) {
   sub->add_option("--finest-radius", args->sampling.finest_radius,
                   "Finest radius r_h (0: smallest local feature size at the vertices)")
       ->default_val(0.0)
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   sub->add_option("--seed", args->sampling.seed, "Random seed")->default_val(1);
   sub->add_option("--dense-steps", args->build.dense_subdivisions,
                   "sqrt3 steps from T_0 to the dense mesh (2 as in the paper; 4 resolves the Voronoi cells "
@@ -191,7 +191,7 @@ Runner add_build_command(CLI::App& app) {
   sub->add_flag("!--conflicts-leave-clustering", args->build.conflicts_stay_in_clustering,
                 "The paper's literal Algorithm 1: a vertex that cannot be removed leaves the Voronoi clustering "
                 "D anyway, so its neighbours fail cond_1 (a larger drain)");
-  sub->add_option("--threads", args->threads, "Worker threads (0: all cores)")->default_val(0)->check(CLI::NonNegativeNumber);
+  sub->add_option("--threads", args->threads, "Worker threads (0: all cores)")->default_val(0)->check(non_negative_number());
   add_fill_holes_flag(*sub, args->fill_holes);
   sub->add_flag("--json", args->json, "Print a JSON report on stdout");
   sub->add_flag("-q,--quiet", args->quiet, "No progress bar");

@@ -305,10 +305,10 @@ Runner add_extract_command(CLI::App& app) {
   auto* level =
       sub->add_option("--level", args->level, "Uniform: keep every sample of level <= W (1 = coarsest)");
   auto* radius = sub->add_option("--radius", args->radius, "Uniform: keep every sample of radius >= R")
-                     ->check(CLI::PositiveNumber);
+                     ->check(positive_number());
   auto* triangles = sub->add_option("--triangles", args->triangles,
                                     "Uniform: the level whose front has the triangle count closest to N")
-                        ->check(CLI::PositiveNumber);
+                        ->check(positive_number());
   level->excludes(radius)->excludes(triangles);
   radius->excludes(triangles);
   auto* box = sub->add_option("--lens-box", args->lens_box, "Lens box xmin,ymin,zmin,xmax,ymax,zmax");
@@ -316,15 +316,15 @@ Runner add_extract_command(CLI::App& app) {
   box->excludes(sphere);
   sub->add_option("--lens-radius", args->lens_radius,
                   "Resolution inside the lens: keep samples of radius >= R")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   sub->add_option("--field", args->field,
                   "Scalar field driving the radius: mean-curvature, or a file of one value per input vertex");
   sub->add_option("--mesh", args->mesh, "The input mesh the MT was built from (for --field; checked by hash)")
       ->check(CLI::ExistingFile);
   sub->add_option("--min-radius", args->min_radius, "Field: radius where the value is largest")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   sub->add_option("--max-radius", args->max_radius, "Field: radius where the value is smallest")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   sub->add_option("--field-clamp", args->field_clamp, "Field: clamp values to the [q, 1-q] quantiles first")
       ->default_val(0.05)
       ->check(CLI::Range(0.0, 0.49));
@@ -332,10 +332,10 @@ Runner add_extract_command(CLI::App& app) {
   sub->add_option("--view-factor", args->view_factor,
                   "View-dependent: radius per unit distance to the camera")
       ->default_val(0.01)
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   sub->add_option("--view-min-radius", args->view_min_radius, "View-dependent: smallest radius demanded")
       ->default_val(0.0)
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   sub->add_option("--start", args->start,
                   "Static walk from the root (coarsen) or the drain (refine); same result")
       ->default_val("root")

@@ -239,7 +239,7 @@ Runner add_param_command(CLI::App& app) {
   sub->add_option("-o,--output", args->output, "Output prefix: PREFIX.base.off, .map.ply, .edges.obj, .charts.ply")
       ->required();
   sub->add_option("--triangles", args->triangles, "Base domain: the uniform front closest to N triangles (default: the drain)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   sub->add_option("--h", args->h, "Exponent of the re-scaled polar map (1: keep distances, 0: MAPS' z^a)")
       ->default_val(1.0)
       ->check(CLI::Range(0.0, 1.0));

@@ -154,20 +154,20 @@ Runner add_sample_command(CLI::App& app) {
   sub->add_option("--finest-radius", args->options.finest_radius,
                   "Finest radius r_h (0: smallest local feature size at the vertices)")
       ->default_val(0.0)
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   sub->add_option("--coarsest-radius", args->options.coarsest_radius,
                   "Coarsest radius r_1 (0: from --coarsest-samples)")
       ->default_val(0.0)
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   sub->add_option("--coarsest-samples", args->options.coarsest_samples,
                   "About how many samples the coarsest level has")
       ->default_val(8)
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   sub->add_option("--seed", args->options.seed, "Random seed")->default_val(1);
   sub->add_option("--budget", args->options.sample_budget,
                   "Refuse a finest level of more than BUDGET x input vertices samples")
       ->default_val(20.0)
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   sub->add_flag("--force", args->options.force, "Sample even over the budget");
   add_fill_holes_flag(*sub, args->fill_holes);
   sub->add_flag("--json", args->json, "Print a JSON report on stdout");

@@ -135,7 +135,7 @@ Runner add_stats_command(CLI::App& app) {
   sub->add_option("--density", args->hausdorff.samples_per_unit_area,
                   "Hausdorff samples per unit area (0: automatic, at least --min-samples per mesh)")
       ->default_val(0.0)
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   sub->add_option("--min-samples", args->hausdorff.min_samples, "Minimum Hausdorff samples per mesh")
       ->default_val(200000);
   sub->add_flag("--histograms", args->histograms, "Include angle and aspect-ratio histograms (JSON)");

@@ -39,6 +39,11 @@ auto naming_input(const std::string& file, F&& f) -> decltype(std::forward<F>(f)
   }
 }
 
+/// Number checks whose messages say what is wanted ("must be a positive number, not 0"),
+/// where CLI11's PositiveNumber prints the whole double range.
+CLI::Validator positive_number();
+CLI::Validator non_negative_number();
+
 /// Prints JSON to stdout with a trailing newline.
 void print_json(const nlohmann::json& j);
 

@@ -2,8 +2,11 @@
 // hpdsmt: build multi-triangulations with provably well-shaped triangles and extract
 // adaptive meshes from them. This file only wires the subcommands and maps errors to
 // exit codes: 0 success, 1 bad input or failed run, 2 usage error.
+#include <cmath>
 #include <cstdio>
+#include <exception>
 #include <iostream>
+#include <string>
 #include <vector>
 
 #include "commands.h"
@@ -25,6 +28,28 @@ nlohmann::json report_header(const std::string& command, const std::string& inpu
 }
 
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << '\n'; }
+
+namespace {
+CLI::Validator number_check(bool zero_allowed) {
+  return {[zero_allowed](std::string& text) -> std::string {
+            double value = 0.0;
+            std::size_t used = 0;
+            try {
+              value = std::stod(text, &used);
+            } catch (const std::exception&) {
+              used = 0;
+            }
+            const char* wanted = zero_allowed ? "a number >= 0" : "a positive number";
+            if (used != text.size() || !std::isfinite(value)) return std::string("must be ") + wanted + ", not " + text;
+            if (value < 0.0 || (!zero_allowed && value == 0.0)) return std::string("must be ") + wanted + ", not " + text;
+            return {};
+          },
+          zero_allowed ? "NONNEGATIVE" : "POSITIVE", zero_allowed ? "NONNEGATIVE" : "POSITIVE"};
+}
+}  // namespace
+
+CLI::Validator positive_number() { return number_check(false); }
+CLI::Validator non_negative_number() { return number_check(true); }
 
 void add_fill_holes_flag(CLI::App& command, bool& flag) {
   command.add_flag(

@@ -538,7 +538,14 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   std::vector<Vec3> points;
   points.reserve(sampling.samples.size());
   for (const Sample& s : sampling.samples) points.push_back(s.position);
-  RestrictedDelaunayResult rdt = restricted_delaunay(input, points);
+  // Only facets small enough to be restricted are tested: P_h covers the surface at its
+  // certified covering radius (twice that, as a margin for where the certificate is read
+  // at fragment corners; see RestrictedDelaunayOptions).
+  RestrictedDelaunayOptions rdt_options;
+  if (!sampling.levels.empty() && std::isfinite(sampling.levels.back().covering_radius)) {
+    rdt_options.max_circumradius = 2.0 * sampling.levels.back().covering_radius;
+  }
+  RestrictedDelaunayResult rdt = restricted_delaunay(input, points, rdt_options);
   std::vector<Sample> recovered;  // P_h plus the inserted levels, when recovery ran
   if (!rdt.homeomorphic_candidate) {
     const RestrictedDelaunayResult first = rdt;

@@ -2,6 +2,7 @@
 #include "hpdsmt/mt/restricted_delaunay.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
@@ -14,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <limits>
 #include <numeric>
 #include <string>
@@ -65,7 +67,7 @@ Triangle sorted_triple(Triangle t) {
 }  // namespace
 
 RestrictedDelaunayResult restricted_delaunay(const TriangleMesh& surface, const std::vector<Vec3>& points,
-                                             const RestrictedDelaunayOptions& /*options*/) {
+                                             const RestrictedDelaunayOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   if (surface.n_faces() == 0) throw InvalidArgument("restricted_delaunay: the surface has no face");
   if (points.size() >= no_index) {
@@ -127,9 +129,11 @@ RestrictedDelaunayResult restricted_delaunay(const TriangleMesh& surface, const 
     // The dual edges are tested in parallel (the tree and the triangulation are only read),
     // each facet's outcome in its own slot, then gathered in facet order.
     std::vector<Delaunay::Facet> facets(dt.finite_facets_begin(), dt.finite_facets_end());
-    enum : std::uint8_t { missed = 0, degenerate = 1, restricted = 2 };
+    enum : std::uint8_t { missed = 0, degenerate = 1, restricted = 2, skipped = 3 };
+    const double max_r2 = options.max_circumradius * options.max_circumradius;
     std::vector<std::uint8_t> status(facets.size(), missed);
     std::vector<Triangle> oriented(facets.size());
+    tbb::enumerable_thread_specific<std::vector<Primitive::Id>> crossed_scratch;
     const auto test_facet = [&](std::size_t i) {
       const Delaunay::Facet& facet = facets[i];
       // Make `cell` finite; `other` is the cell on the other side (maybe infinite).
@@ -150,6 +154,18 @@ RestrictedDelaunayResult restricted_delaunay(const TriangleMesh& surface, const 
         ++m;
       }
       const Point apex = cell->vertex(opposite)->point();
+      if (std::isfinite(max_r2)) {
+        // Circumradius^2 of the facet's triangle: |a|^2 |b|^2 |a - b|^2 / (4 |a x b|^2).
+        const Vec3 p0 = to_vec3(corner[0]);
+        const Vec3 a = to_vec3(corner[1]) - p0;
+        const Vec3 b = to_vec3(corner[2]) - p0;
+        const double area2 = squared_norm(cross(a, b));
+        const double r2 = squared_norm(a) * squared_norm(b) * squared_norm(a - b);
+        if (!(r2 < 4.0 * area2 * max_r2)) {
+          status[i] = skipped;
+          return;
+        }
+      }
 
       // The dual edge as a ray (source, direction); for a segment also its end.
       Vec3 source = centers[cell->info()];
@@ -170,14 +186,24 @@ RestrictedDelaunayResult restricted_delaunay(const TriangleMesh& surface, const 
         if (CGAL::orientation(corner[0], corner[1], corner[2], apex) == CGAL::POSITIVE) direction = -direction;
       }
       const Kernel::Ray_3 ray(to_point(source), Kernel::Vector_3(direction.x, direction.y, direction.z));
-      const bool hit = segment ? tree.do_intersect(Kernel::Segment_3(to_point(source), to_point(end)))
-                               : tree.do_intersect(ray);
-      if (!hit) return;
+      // A segment crossing exactly one surface triangle: that triangle is the first along the
+      // ray through the segment too (an earlier one would lie on the segment), so the ray query
+      // below is needed only for several crossings and for rays.
+      std::vector<Primitive::Id>& crossed = crossed_scratch.local();
+      crossed.clear();
+      if (segment) {
+        tree.all_intersected_primitives(Kernel::Segment_3(to_point(source), to_point(end)), std::back_inserter(crossed));
+        if (crossed.empty()) return;
+      } else if (!tree.do_intersect(ray)) {
+        return;
+      }
 
       // The first surface triangle along the dual edge (for a segment the first along the
       // ray through it lies on the segment, since the segment meets the surface).
       Vec3 surface_normal;
-      if (const auto first = tree.first_intersection(ray)) {
+      if (crossed.size() == 1) {
+        surface_normal = face_normal(surface, Face(static_cast<std::uint32_t>(crossed.front() - triangles.cbegin())));
+      } else if (const auto first = tree.first_intersection(ray)) {
         const auto face_index = static_cast<std::uint32_t>(first->second - triangles.cbegin());
         surface_normal = face_normal(surface, Face(face_index));
       } else if (const auto any = tree.any_intersected_primitive(ray)) {  // guard only
@@ -194,13 +220,15 @@ RestrictedDelaunayResult restricted_delaunay(const TriangleMesh& surface, const 
                         for (std::size_t i = r.begin(); i != r.end(); ++i) test_facet(i);
                       });
     std::vector<Triangle>& out = result.triangulation.triangles;
-    result.dual_edges_tested = facets.size();
+    result.dual_edges_tested = facets.size();  // less the skipped ones, below
     for (std::size_t i = 0; i < facets.size(); ++i) {
       if (status[i] == degenerate) ++result.degenerate_dual_edges;
+      if (status[i] == skipped) ++result.facets_skipped;
       if (status[i] != restricted) continue;
       ++result.restricted_triangles;
       out.push_back(oriented[i]);
     }
+    result.dual_edges_tested -= result.facets_skipped;
     std::sort(out.begin(), out.end(), [](const Triangle& x, const Triangle& y) {
       const Triangle sx = sorted_triple(x);
       const Triangle sy = sorted_triple(y);

@@ -437,6 +437,14 @@ TEST(Cli, ExtractRefusesBrokenModelsAndBadOptions) {
     r = run("extract " + m + " " + usage);
     EXPECT_EQ(r.exit_code, 2) << usage << ": " << r.err;
   }
+  // A number out of range is named with what is wanted, not with the whole double range.
+  r = run("extract " + m + " --radius 0");
+  EXPECT_NE(r.err.find("--radius: must be a positive number, not 0"), std::string::npos) << r.err;
+  r = run("extract " + m + " --max-radius abc --min-radius 1 --field mean-curvature");
+  EXPECT_NE(r.err.find("must be a positive number, not abc"), std::string::npos) << r.err;
+  r = run("build " + quoted(default_mesh) + " -o " + quoted(dir / "x.hmt") + " --finest-radius -2");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--finest-radius: must be a number >= 0, not -2"), std::string::npos) << r.err;
   r = run("extract " + quoted(model) + " -o " + quoted(dir / "out.stl") + " --level 2");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find(".off, .obj or .ply"), std::string::npos) << r.err;

@@ -224,3 +224,38 @@ TEST(RestrictedDelaunay, Bunny00Seed3HasConsistentOrientation) {
   const double surface_volume = signed_volume6(loaded.mesh.to_soup());
   EXPECT_GT(signed_volume6(r.triangulation) * surface_volume, 0.0) << "the RDT follows the surface's orientation";
 }
+
+// Skipping facets by circumradius (RestrictedDelaunayOptions::max_circumradius) gives the same
+// triangles when the radius bounds the points' covering radius, testing a fraction of the
+// facets; a radius below the spacing drops restricted triangles (the option does act).
+TEST(RestrictedDelaunay, CircumradiusFilterAtTheCoveringRadiusIsExact) {
+  struct Case {
+    const char* name;
+    TriangleMesh mesh;
+    double radius;
+  };
+  std::vector<Case> cases;
+  cases.push_back({"torus", TriangleMesh::from_soup(torus(2.0, 0.7, 64, 32)), 0.12});
+  cases.push_back({"icosphere", TriangleMesh::from_soup(icosphere(4)), 0.1});
+  cases.push_back({"double torus", TriangleMesh::from_soup(double_torus(4, 30)), 0.0});
+  for (const Case& c : cases) {
+    SamplingOptions options;
+    options.finest_radius = c.radius;
+    const SamplingResult sampling = sample_hierarchy(c.mesh, options);
+    const std::vector<Vec3> points = positions(sampling);
+    const RestrictedDelaunayResult all = restricted_delaunay(c.mesh, points);
+    RestrictedDelaunayOptions filter;
+    filter.max_circumradius = sampling.levels.back().covering_radius;
+    const RestrictedDelaunayResult some = restricted_delaunay(c.mesh, points, filter);
+    EXPECT_EQ(all.facets_skipped, 0u) << c.name;
+    EXPECT_GT(some.facets_skipped, all.dual_edges_tested / 4) << c.name;
+    EXPECT_EQ(some.dual_edges_tested + some.facets_skipped, all.dual_edges_tested) << c.name;
+    EXPECT_EQ(some.triangulation.triangles, all.triangulation.triangles) << c.name;
+    EXPECT_EQ(some.homeomorphic_candidate, all.homeomorphic_candidate) << c.name;
+    std::printf("[rdt] %s: %zu facets, %zu skipped at the covering radius %.4g, %zu restricted\n", c.name,
+                all.dual_edges_tested, some.facets_skipped, filter.max_circumradius, all.restricted_triangles);
+    filter.max_circumradius = 0.5 * sampling.finest_radius;
+    const RestrictedDelaunayResult too_small = restricted_delaunay(c.mesh, points, filter);
+    EXPECT_LT(too_small.restricted_triangles, all.restricted_triangles) << c.name;
+  }
+}

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "hpdsmt/mesh/triangle_mesh.h"
@@ -19,8 +20,14 @@
 
 namespace hpdsmt {
 
-/// No options yet: the construction has no parameters.
-struct RestrictedDelaunayOptions {};
+struct RestrictedDelaunayOptions {
+  /// Facets whose triangle has a circumradius at or above this are not tested (counted as
+  /// skipped). Exact when the points cover the surface at this radius: a restricted facet's
+  /// dual edge meets the surface at a point x whose nearest points are the facet's three
+  /// corners, all at the same distance d(x) below the covering radius, and the triangle's
+  /// circumradius is at most d(x). Infinite (the default) tests every facet.
+  double max_circumradius = std::numeric_limits<double>::infinity();
+};
 
 struct RestrictedDelaunayResult {
   /// points = the given points (same order); triangles = the restricted Delaunay triangles,
@@ -34,6 +41,7 @@ struct RestrictedDelaunayResult {
   /// |RDT| ~ |M| (not sufficient: it does not check the geometric embedding).
   bool homeomorphic_candidate = false;
   std::size_t dual_edges_tested = 0;     ///< finite Delaunay facets whose dual edge was tested
+  std::size_t facets_skipped = 0;        ///< finite facets not tested (circumradius over the option's)
   std::size_t restricted_triangles = 0;  ///< facets whose dual edge meets the surface
   std::size_t degenerate_dual_edges = 0;  ///< dual segments of zero length (cospherical cells), not restricted
   /// Triangles whose orientation along the surface normal disagreed with their component's
