@@ -128,10 +128,12 @@ int run_build(BuildArgs& args) {
     return 0;
   }
   print_hole_filling(surface.holes);
-  std::printf("%zu samples in %zu levels (r %.6g .. %.6g); removed %zu, kept %zu (mismatch %zu, not a disk %zu, "
-              "topology %zu, shape %zu)\n",
+  // Algorithm 1 tries every sample but the first (w = h down to 2).
+  std::printf("%zu samples in %zu levels (r %.6g .. %.6g); removed %zu, kept %zu besides the first sample "
+              "(mismatch %zu, not a disk %zu, topology %zu, shape %zu)\n",
               s.samples, sampling.levels.size(), sampling.coarsest_radius, sampling.finest_radius, s.removed,
-              s.samples - s.removed, s.kept_mismatch, s.kept_not_disk, s.kept_topology, s.kept_shape);
+              s.kept_mismatch + s.kept_not_disk + s.kept_topology + s.kept_shape, s.kept_mismatch, s.kept_not_disk,
+              s.kept_topology, s.kept_shape);
   if (s.root_outside_bounds_before > 0) {
     std::printf("root repair: RDT of the finest level had %zu triangles outside the shape bounds; %zu finest-level "
                 "samples dropped, %zu left\n",
