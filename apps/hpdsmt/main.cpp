@@ -39,10 +39,9 @@ CLI::Validator number_check(bool zero_allowed) {
             } catch (const std::exception&) {
               used = 0;
             }
-            const char* wanted = zero_allowed ? "a number >= 0" : "a positive number";
-            if (used != text.size() || !std::isfinite(value)) return std::string("must be ") + wanted + ", not " + text;
-            if (value < 0.0 || (!zero_allowed && value == 0.0)) return std::string("must be ") + wanted + ", not " + text;
-            return {};
+            const bool ok = used == text.size() && std::isfinite(value) && (zero_allowed ? value >= 0.0 : value > 0.0);
+            if (ok) return {};
+            return std::string("must be ") + (zero_allowed ? "a number >= 0" : "a positive number") + ", not " + text;
           },
           zero_allowed ? "NONNEGATIVE" : "POSITIVE", zero_allowed ? "NONNEGATIVE" : "POSITIVE"};
 }

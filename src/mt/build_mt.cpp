@@ -452,8 +452,8 @@ struct ShapeBounds {
         min_angle(min_angle_bound_degrees(ratio) - 1e-9),
         max_angle(max_angle_bound_degrees(ratio) + 1e-9) {}
   [[nodiscard]] bool holds(const Vec3& a, const Vec3& b, const Vec3& c) const {
-    return aspect_ratio(a, b, c) <= aspect && min_angle_degrees(a, b, c) >= min_angle &&
-           max_angle_degrees(a, b, c) <= max_angle;
+    const TriangleShape s = triangle_shape(a, b, c);  // once, not once per measure
+    return s.aspect_ratio <= aspect && s.min_angle_degrees >= min_angle && s.max_angle_degrees <= max_angle;
   }
   double aspect, min_angle, max_angle;
 };
@@ -608,7 +608,6 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   std::vector<Sample> repaired;  // the samples without the dropped ones, when some were
   const ShapeBounds shape_bounds(sampling.ratio);
   {
-    const std::vector<Sample>& given = recovered.empty() ? sampling.samples : recovered;
     const auto outside = [&](const RestrictedDelaunayResult& r, const std::vector<Vec3>& at) {
       std::vector<std::uint32_t> bad;
       for (std::uint32_t i = 0; i < r.triangulation.triangles.size(); ++i) {
@@ -622,7 +621,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     const std::uint32_t finest = sampling.levels.empty() ? 0 : sampling.levels.back().level;
     // Recovery levels rest on the whole of P_h being there: no repair after a recovery.
     for (int round = 0; recovered.empty() && !bad.empty() && round < options.root_repair_rounds; ++round) {
-      const std::vector<Sample>& now = repaired.empty() ? given : repaired;
+      const std::vector<Sample>& now = repaired.empty() ? sampling.samples : repaired;
       // Each bad triangle's finest-level corner shared by most bad triangles (ties: lowest index).
       std::vector<std::uint32_t> count(now.size(), 0);
       for (const std::uint32_t i : bad) {

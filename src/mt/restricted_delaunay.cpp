@@ -220,7 +220,6 @@ RestrictedDelaunayResult restricted_delaunay(const TriangleMesh& surface, const 
                         for (std::size_t i = r.begin(); i != r.end(); ++i) test_facet(i);
                       });
     std::vector<Triangle>& out = result.triangulation.triangles;
-    result.dual_edges_tested = facets.size();  // less the skipped ones, below
     for (std::size_t i = 0; i < facets.size(); ++i) {
       if (status[i] == degenerate) ++result.degenerate_dual_edges;
       if (status[i] == skipped) ++result.facets_skipped;
@@ -228,7 +227,7 @@ RestrictedDelaunayResult restricted_delaunay(const TriangleMesh& surface, const 
       ++result.restricted_triangles;
       out.push_back(oriented[i]);
     }
-    result.dual_edges_tested -= result.facets_skipped;
+    result.dual_edges_tested = facets.size() - result.facets_skipped;
     std::sort(out.begin(), out.end(), [](const Triangle& x, const Triangle& y) {
       const Triangle sx = sorted_triple(x);
       const Triangle sy = sorted_triple(y);
