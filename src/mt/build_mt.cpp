@@ -13,6 +13,11 @@
 #include <sstream>
 #include <tuple>
 
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include "hpdsmt/mesh/exceptions.h"
 #include "hpdsmt/mesh/sqrt3_subdivision.h"
 #include "hpdsmt/metrics/quality_bounds.h"
@@ -137,6 +142,8 @@ TriangleSoup spatially_sorted(const TriangleSoup& soup) {
 // The discrete LRVD on the dense mesh M_d (§6.4.1): each dense vertex carries the index of
 // its proxy. The clustering owns M_d, since cluster refinement subdivides it locally.
 class Clustering {
+  struct Seed;
+
  public:
   /// proxy_vertex[p]: the dense vertex of proxy p (sample p).
   Clustering(TriangleMesh dense, const std::vector<std::uint32_t>& proxy_vertex)
@@ -174,26 +181,47 @@ class Clustering {
   /// St(p, D): the Delaunay triangles at p read from the faces around V_p (Fig. 7), sorted.
   /// The same pass notes the seeds that remove(p) starts from, while the clusters stay as
   /// they are.
-  std::vector<Tri> star(std::uint32_t p) {
-    std::vector<Tri> out;
-    seeds_.clear();
-    for (std::uint32_t v : members_[p]) {
-      const std::span<const std::uint32_t> r = ring(v);
-      if (r.empty()) continue;
-      const Vec3& x = dense_.position(Vertex(v));
-      std::uint32_t la = label_[r.back()];
-      for (std::uint32_t b : r) {
-        // The face (v, a, b), a the neighbour before b in the rotation; v is in V_p.
-        const std::uint32_t lb = label_[b];
-        if (lb != p) seeds_.push_back({squared_distance(proxy_position_[lb], x), v, lb});
-        if (la != p && lb != p && la != lb) out.push_back(canonical({p, la, lb}));
-        la = lb;
-      }
-    }
+  /// With `touch`, also the proxies a removal of p reads and changes: p and the labels next
+  /// to V_p, sorted.
+  std::vector<Tri> star(std::uint32_t p, std::vector<std::uint32_t>* touch = nullptr) {
+    std::vector<Tri> out = star_into(p, seeds_, touch);
     seeds_of_ = p;
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
     return out;
+  }
+
+  /// A clustering's removal tried without changing it (see Overlay below).
+  class Overlay;
+
+  /// star(p, touch) without noting anything in the clustering: the seeds of a removal of p
+  /// go to the overlay.
+  std::vector<Tri> star(std::uint32_t p, Overlay& o, std::vector<std::uint32_t>* touch) const {
+    return star_into(p, o.seeds_, touch);
+  }
+
+  /// remove(p) as it would go, into the overlay; the clustering is not changed. The seeds are
+  /// those star(p, o, ...) noted; the label of every dense vertex is then label(o, v), until
+  /// the overlay's next try.
+  void try_remove(std::uint32_t p, Overlay& o) const {
+    o.reset(members_[p].size());
+    for (std::uint32_t v : members_[p]) o.insert(v);
+    o.assigned_.clear();
+    OverlayAccess access{*this, o};
+    grow_with(o.seeds_, o.queue_, access);
+  }
+  [[nodiscard]] std::uint32_t label(const Overlay& o, std::uint32_t v) const {
+    const Overlay::Slot* slot = o.find(v);
+    return slot != nullptr ? slot->label : label_[v];
+  }
+
+  /// Makes a try_remove(p) real: the same state as remove(p) (up to the undo record, which only
+  /// restore() right after remove() reads).
+  void apply_removal(std::uint32_t p, const std::vector<std::pair<std::uint32_t, std::uint32_t>>& assigned) {
+    seeds_of_ = none;
+    std::vector<std::uint32_t>().swap(members_[p]);
+    for (const auto& [v, q] : assigned) {
+      label_[v] = q;
+      members_[q].push_back(v);
+    }
   }
 
   /// Removes proxy p: its vertices go to the neighbouring clusters by region growing.
@@ -217,6 +245,38 @@ class Clustering {
     grow(seeds_, queue_, /*record=*/true);
     return moved;
   }
+
+ private:
+  std::vector<Tri> star_into(std::uint32_t p, std::vector<Seed>& seeds, std::vector<std::uint32_t>* touch) const {
+    std::vector<Tri> out;
+    seeds.clear();
+    if (touch != nullptr) touch->assign(1, p);
+    for (std::uint32_t v : members_[p]) {
+      const std::span<const std::uint32_t> r = ring(v);
+      if (r.empty()) continue;
+      const Vec3& x = dense_.position(Vertex(v));
+      std::uint32_t la = label_[r.back()];
+      for (std::uint32_t b : r) {
+        // The face (v, a, b), a the neighbour before b in the rotation; v is in V_p.
+        const std::uint32_t lb = label_[b];
+        if (lb != p) {
+          seeds.push_back({squared_distance(proxy_position_[lb], x), v, lb});
+          if (touch != nullptr) touch->push_back(lb);
+        }
+        if (la != p && lb != p && la != lb) out.push_back(canonical({p, la, lb}));
+        la = lb;
+      }
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    if (touch != nullptr) {
+      std::sort(touch->begin(), touch->end());
+      touch->erase(std::unique(touch->begin(), touch->end()), touch->end());
+    }
+    return out;
+  }
+
+ public:
 
   /// Undoes remove(p): the vertices it returned go back to p, and the member lists of the
   /// clusters that took them drop them again (growth only appended to them).
@@ -344,6 +404,64 @@ class Clustering {
     std::size_t binned_count_ = 0;
   };
 
+ public:
+  /// A clustering's removal tried without changing it (§ "Speculative removals" in
+  /// docs/build-mt.md): the labels the growth gives V_p, over the clustering's, valid for one
+  /// stamp. One per thread.
+  // The vertices of V_p in a small open-addressing table (a few dozen to a few thousand
+  // entries, so it stays in cache), each with its label and its best pending seed.
+  class Overlay {
+    friend class Clustering;
+    struct Slot {
+      std::uint32_t vertex = none;
+      std::uint32_t label = none;
+      std::pair<double, std::uint32_t> best{inf, none};
+    };
+    std::vector<Slot> slots_;
+    std::uint32_t shift_ = 32;
+    void reset(std::size_t n) {
+      std::size_t size = 16;
+      shift_ = 28;
+      while (size < 2 * n) {
+        size *= 2;
+        --shift_;
+      }
+      slots_.assign(size, Slot{});
+    }
+    [[nodiscard]] std::size_t home(std::uint32_t v) const {
+      return static_cast<std::size_t>((v * 0x9E3779B1U) >> shift_);
+    }
+    // The slot of v, or nullptr when v is not in the table.
+    [[nodiscard]] const Slot* find(std::uint32_t v) const {
+      const std::size_t mask = slots_.size() - 1;
+      for (std::size_t i = home(v);; i = (i + 1) & mask) {
+        if (slots_[i].vertex == v) return &slots_[i];
+        if (slots_[i].vertex == none) return nullptr;
+      }
+    }
+    // The slot of v, which is in the table.
+    Slot& find_present(std::uint32_t v) {
+      const std::size_t mask = slots_.size() - 1;
+      std::size_t i = home(v);
+      while (slots_[i].vertex != v) i = (i + 1) & mask;
+      return slots_[i];
+    }
+    void insert(std::uint32_t v) {
+      const std::size_t mask = slots_.size() - 1;
+      std::size_t i = home(v);
+      while (slots_[i].vertex != none) i = (i + 1) & mask;
+      slots_[i].vertex = v;
+    }
+    std::vector<Seed> seeds_;
+    SeedQueue queue_{/*binned=*/false};
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> assigned_;  // (vertex, proxy), in growth order
+
+   public:
+    /// The (vertex, proxy) assignments of the last try_remove(), in growth order.
+    std::vector<std::pair<std::uint32_t, std::uint32_t>>& assigned() { return assigned_; }
+  };
+
+ private:
   // The rings of M_d in one flat array, in vertex order. Region growing and reading D visit
   // only vertex neighbourhoods; through the halfedges each ring is spread over four arrays
   // of tens of MB, here it is one run of a few indices. Rings that refinement changes are
@@ -378,8 +496,43 @@ class Clustering {
   // `record`: append each assigned vertex to its member list and to assigned_ (for restore).
   void grow(const std::vector<Seed>& seeds, SeedQueue& queue, bool record) {
     if (best_.size() < label_.size()) best_.resize(label_.size(), {inf, none});
+    DirectAccess access{*this, record};
+    grow_with(seeds, queue, access);
+  }
+
+  // The labels and pending seeds a growth reads and writes: the clustering's own ...
+  struct DirectAccess {
+    Clustering& c;
+    bool record;
+    [[nodiscard]] std::uint32_t label(std::uint32_t v) const { return c.label_[v]; }
+    std::pair<double, std::uint32_t>& best(std::uint32_t v) const { return c.best_[v]; }
+    void prefetch(std::uint32_t v) const { __builtin_prefetch(&c.label_[v]); }
+    void assign(std::uint32_t v, std::uint32_t p) const {
+      c.label_[v] = p;
+      c.best_[v] = {inf, none};  // reset for the next growth that frees this vertex
+      if (record) {
+        c.members_[p].push_back(v);
+        c.assigned_.push_back(p);
+      }
+    }
+  };
+  // ... or an overlay's, over the clustering's labels (V_p's vertices all have a slot).
+  struct OverlayAccess {
+    const Clustering& c;
+    Overlay& o;
+    [[nodiscard]] std::uint32_t label(std::uint32_t v) const { return c.label(o, v); }
+    std::pair<double, std::uint32_t>& best(std::uint32_t v) const { return o.find_present(v).best; }
+    void prefetch(std::uint32_t v) const { __builtin_prefetch(&c.label_[v]); }
+    void assign(std::uint32_t v, std::uint32_t p) const {
+      o.find_present(v).label = p;
+      o.assigned_.emplace_back(v, p);
+    }
+  };
+
+  template <class Access>
+  void grow_with(const std::vector<Seed>& seeds, SeedQueue& queue, Access& access) const {
     const auto offer = [&](const Seed& s) {
-      auto& b = best_[s.vertex];
+      auto& b = access.best(s.vertex);
       // (b.first, b.second) <= (s.d, s.proxy): the pending seed pops first.
       if (b.first < s.d || (b.first == s.d && b.second <= s.proxy)) return;
       b = {s.d, s.proxy};
@@ -389,21 +542,16 @@ class Clustering {
     const std::vector<Vec3>& position = dense_.positions();
     while (!queue.empty()) {
       const Seed s = queue.pop();
-      if (label_[s.vertex] != none) continue;
+      if (access.label(s.vertex) != none) continue;
       if (const std::uint32_t next = queue.next_vertex(); next != none) {  // hide the next pop's misses
-        __builtin_prefetch(&label_[next]);
+        access.prefetch(next);
         __builtin_prefetch(&ring_span_[next]);
         __builtin_prefetch(&position[next]);
       }
-      label_[s.vertex] = s.proxy;
-      best_[s.vertex] = {inf, none};  // reset for the next growth that frees this vertex
-      if (record) {
-        members_[s.proxy].push_back(s.vertex);
-        assigned_.push_back(s.proxy);
-      }
+      access.assign(s.vertex, s.proxy);
       const Vec3& proxy = proxy_position_[s.proxy];
       for (std::uint32_t u : ring(s.vertex)) {
-        if (label_[u] == none) offer({squared_distance(proxy, position[u]), u, s.proxy});
+        if (access.label(u) == none) offer({squared_distance(proxy, position[u]), u, s.proxy});
       }
     }
   }
@@ -426,16 +574,19 @@ class Clustering {
 
 // Delaunay triangles read from the dense faces around the given vertices (Fig. 7): a face
 // whose three vertices have three different proxies is the triangle of those proxies.
-std::vector<Tri> delaunay_triangles_near(const Clustering& c, const std::vector<std::uint32_t>& vertices) {
+// `label_of(v)`: the proxy of dense vertex v (the clustering's, or a tried removal's).
+template <class LabelOf>
+std::vector<Tri> delaunay_triangles_near(const Clustering& c, const std::vector<std::uint32_t>& vertices,
+                                         const LabelOf& label_of) {
   std::vector<Tri> out;
   for (std::uint32_t v : vertices) {
     const std::span<const std::uint32_t> ring = c.ring(v);
     if (ring.empty()) continue;
-    const std::uint32_t lv = c.label(v);
-    std::uint32_t la = c.label(ring.back());
+    const std::uint32_t lv = label_of(v);
+    std::uint32_t la = label_of(ring.back());
     for (std::uint32_t b : ring) {
       // The face (v, a, b), a the neighbour before b in the rotation.
-      const std::uint32_t lb = c.label(b);
+      const std::uint32_t lb = label_of(b);
       if (lv != la && la != lb && lv != lb) out.push_back(canonical({lv, la, lb}));
       la = lb;
     }
@@ -754,11 +905,13 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   enum class Verdict { accepted, not_disk, topology, shape };
   // The new triangles T_j = Cl(D_{w-1} - D_w) around the old cell `moved` of p_w, and the
   // checks a removal must pass once cond_1 holds.
+  // `label_of`: the dense vertices' proxies after the removal (the clustering's, or an
+  // overlay's over them).
   const auto judge = [&](std::uint32_t w, const std::vector<Tri>& star_c,
                          const std::vector<std::pair<std::uint32_t, std::uint32_t>>& hole,
-                         const std::vector<std::uint32_t>& moved, std::vector<Tri>& added) {
+                         const std::vector<std::uint32_t>& moved, std::vector<Tri>& added, const auto& label_of) {
     added.clear();
-    for (const Tri& t : delaunay_triangles_near(clusters, moved)) {
+    for (const Tri& t : delaunay_triangles_near(clusters, moved, label_of)) {
       if (!current.contains(t)) added.push_back(t);
     }
     // LM1: the new triangles fill exactly the hole of the star (a disk: k - 2 triangles).
@@ -782,46 +935,12 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     return Verdict::accepted;
   };
 
-  // Algorithm 1: w = h down to 2, p_w = graded sample w - 1 (0-based).
+  // Algorithm 1: w = h down to 2, p_w = graded sample w - 1 (0-based). One step, as the
+  // paper has it; returns whether it changed the clustering or C (then `touch`, the proxies
+  // it read and changed, is filled).
+  const auto clustering_label = [&](std::uint32_t v) { return clusters.label(v); };
   std::vector<Tri> added;
-  for (std::uint32_t w = n - 1; w >= 1; --w) {
-    if ((n - 1 - w) % 256 == 0) report_progress(options.progress, "decimation", static_cast<double>(n - 1 - w) / n);
-    // St(p_w, D_w), read before the clusters change.
-    const std::vector<Tri> star_d = clusters.star(w);
-    std::vector<Tri> star_c;
-    for (const Combination::Entry& e : current.incident(w)) star_c.push_back(e.t);
-    std::sort(star_c.begin(), star_c.end());
-
-    if (star_d != star_c || star_c.empty()) {
-      ++stats.kept_mismatch;
-      // The paper's D moves on without p_w (§6.4.3); by default p_w stays in D as in C.
-      if (!options.conflicts_stay_in_clustering) (void)clusters.remove(w);
-      continue;
-    }
-    const auto hole = boundary_edges(star_c);
-    // D_{w-1}, then cluster refinement (§6.4.1) while the new triangles fail a check: reset
-    // V_w to p_w, refine M_w by sqrt3, regrow, up to n_r times.
-    std::vector<std::uint32_t> moved = clusters.remove(w);
-    Verdict verdict = judge(w, star_c, hole, moved, added);
-    // A topological refusal (cond_2, or a pillow) is not a resolution problem: not refined.
-    for (int round = 0; (verdict == Verdict::shape || verdict == Verdict::not_disk) &&
-                        round < options.refinement_levels && moved.size() <= options.refinement_max_cluster;
-         ++round) {
-      clusters.restore(w, moved);
-      stats.refined_faces += clusters.refine(w);
-      ++stats.refinements;
-      if (round == 0) ++stats.refined_removals;
-      moved = clusters.remove(w);
-      verdict = judge(w, star_c, hole, moved, added);
-      if (verdict == Verdict::accepted) ++stats.rescued_by_refinement;
-    }
-    if (verdict != Verdict::accepted) {
-      if (verdict == Verdict::not_disk) ++stats.kept_not_disk;
-      if (verdict == Verdict::topology) ++stats.kept_topology;
-      if (verdict == Verdict::shape) ++stats.kept_shape;
-      if (options.conflicts_stay_in_clustering) clusters.restore(w, moved);
-      continue;
-    }
+  const auto commit = [&](std::uint32_t w, const std::vector<Tri>& new_triangles) {
     const auto node = static_cast<std::uint32_t>(mt.nodes.size());
     const Sample& s = samples[w];
     // Proposition 6: a front with this node applied lacks p_w, so its largest complete
@@ -831,8 +950,137 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     std::vector<std::uint32_t> star_ids;
     for (const Combination::Entry& e : current.incident(w)) star_ids.push_back(e.id);
     for (std::uint32_t id : star_ids) current.remove(mt, id, node);
-    for (const Tri& t : added) current.add(mt, t, node);
+    for (const Tri& t : new_triangles) current.add(mt, t, node);
     ++stats.removed;
+  };
+  const auto count_kept = [&](Verdict verdict) {
+    if (verdict == Verdict::not_disk) ++stats.kept_not_disk;
+    if (verdict == Verdict::topology) ++stats.kept_topology;
+    if (verdict == Verdict::shape) ++stats.kept_shape;
+  };
+  // Cluster refinement is tried for these refusals (a topological one, cond_2 or a pillow,
+  // is not a resolution problem).
+  const auto refinable = [&](Verdict verdict, std::size_t cluster_size) {
+    return (verdict == Verdict::shape || verdict == Verdict::not_disk) && options.refinement_levels > 0 &&
+           cluster_size <= options.refinement_max_cluster;
+  };
+  const auto step = [&](std::uint32_t w, std::vector<std::uint32_t>& touch) {
+    // St(p_w, D_w), read before the clusters change.
+    const std::vector<Tri> star_d = clusters.star(w, &touch);
+    std::vector<Tri> star_c;
+    for (const Combination::Entry& e : current.incident(w)) star_c.push_back(e.t);
+    std::sort(star_c.begin(), star_c.end());
+
+    if (star_d != star_c || star_c.empty()) {
+      ++stats.kept_mismatch;
+      // The paper's D moves on without p_w (§6.4.3); by default p_w stays in D as in C.
+      if (!options.conflicts_stay_in_clustering) (void)clusters.remove(w);
+      return !options.conflicts_stay_in_clustering;
+    }
+    const auto hole = boundary_edges(star_c);
+    // D_{w-1}, then cluster refinement (§6.4.1) while the new triangles fail a check: reset
+    // V_w to p_w, refine M_w by sqrt3, regrow, up to n_r times.
+    std::vector<std::uint32_t> moved = clusters.remove(w);
+    Verdict verdict = judge(w, star_c, hole, moved, added, clustering_label);
+    bool refined = false;
+    for (int round = 0; refinable(verdict, moved.size()) && round < options.refinement_levels; ++round) {
+      clusters.restore(w, moved);
+      stats.refined_faces += clusters.refine(w);
+      ++stats.refinements;
+      if (round == 0) ++stats.refined_removals;
+      refined = true;
+      moved = clusters.remove(w);
+      verdict = judge(w, star_c, hole, moved, added, clustering_label);
+      if (verdict == Verdict::accepted) ++stats.rescued_by_refinement;
+    }
+    if (verdict != Verdict::accepted) {
+      count_kept(verdict);
+      if (options.conflicts_stay_in_clustering) clusters.restore(w, moved);
+      return refined || !options.conflicts_stay_in_clustering;
+    }
+    commit(w, added);
+    return true;
+  };
+
+  // Speculative removals (docs/build-mt.md): a window of the next steps is tried in parallel
+  // against the state before the window, without changing it; then, in order, a try whose
+  // proxies no earlier step of the window has changed is exactly what the step would do and
+  // is applied, and any other step (or one that needs cluster refinement) runs as above.
+  // The result is that of the steps one by one, whatever the threads.
+  struct Trial {
+    enum class Kind : std::uint8_t { mismatch, refused, accepted, one_by_one } kind = Kind::one_by_one;
+    Verdict verdict = Verdict::accepted;
+    std::vector<std::uint32_t> touch;
+    std::vector<Tri> added;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> assigned;
+  };
+  const auto try_step = [&](std::uint32_t w, Clustering::Overlay& overlay, Trial& trial) {
+    const std::vector<Tri> star_d = clusters.star(w, overlay, &trial.touch);
+    std::vector<Tri> star_c;
+    for (const Combination::Entry& e : current.incident(w)) star_c.push_back(e.t);
+    std::sort(star_c.begin(), star_c.end());
+    if (star_d != star_c || star_c.empty()) {
+      trial.kind = Trial::Kind::mismatch;
+      return;
+    }
+    const auto hole = boundary_edges(star_c);
+    clusters.try_remove(w, overlay);
+    trial.verdict = judge(w, star_c, hole, clusters.members(w), trial.added,
+                          [&](std::uint32_t v) { return clusters.label(overlay, v); });
+    if (trial.verdict == Verdict::accepted) {
+      trial.kind = Trial::Kind::accepted;
+      std::swap(trial.assigned, overlay.assigned());
+    } else {
+      trial.kind = refinable(trial.verdict, clusters.members(w).size()) ? Trial::Kind::one_by_one : Trial::Kind::refused;
+    }
+  };
+  const bool speculate = options.conflicts_stay_in_clustering && tbb::this_task_arena::max_concurrency() > 1;
+  tbb::enumerable_thread_specific<Clustering::Overlay> overlays;
+  std::vector<Trial> trials;
+  std::vector<std::uint32_t> changed_in(n, 0);  // changed_in[p] == window: p changed in this window
+  std::uint32_t window_id = 0;
+  std::vector<std::uint32_t> touch;
+  for (std::uint32_t w = n - 1; w >= 1;) {
+    // About 64 steps at a time where the current mesh has many vertices, fewer where few are
+    // left (tries that meet an earlier step's proxies are wasted), one by one at the end.
+    const std::uint32_t k = speculate ? std::min(w, std::clamp<std::uint32_t>(w / 256, 1, 64)) : 1;
+    if (k == 1) {
+      if ((n - 1 - w) % 256 == 0) report_progress(options.progress, "decimation", static_cast<double>(n - 1 - w) / n);
+      (void)step(w, touch);
+      --w;
+      continue;
+    }
+    if (trials.size() < k) trials.resize(k);
+    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, k, 1), [&](const tbb::blocked_range<std::uint32_t>& r) {
+      Clustering::Overlay& overlay = overlays.local();
+      for (std::uint32_t i = r.begin(); i < r.end(); ++i) try_step(w - i, overlay, trials[i]);
+    });
+    ++window_id;
+    const auto mark = [&](const std::vector<std::uint32_t>& proxies) {
+      for (std::uint32_t p : proxies) changed_in[p] = window_id;
+    };
+    for (std::uint32_t i = 0; i < k; ++i, --w) {
+      if ((n - 1 - w) % 256 == 0) report_progress(options.progress, "decimation", static_cast<double>(n - 1 - w) / n);
+      Trial& trial = trials[i];
+      const bool valid = trial.kind != Trial::Kind::one_by_one &&
+                         std::none_of(trial.touch.begin(), trial.touch.end(),
+                                      [&](std::uint32_t p) { return changed_in[p] == window_id; });
+      if (!valid) {
+        if (trial.kind != Trial::Kind::one_by_one) ++stats.tries_dropped;
+        if (step(w, touch)) mark(touch);
+        continue;
+      }
+      ++stats.steps_from_tries;
+      if (trial.kind == Trial::Kind::mismatch) {
+        ++stats.kept_mismatch;
+      } else if (trial.kind == Trial::Kind::refused) {
+        count_kept(trial.verdict);
+      } else {
+        clusters.apply_removal(w, trial.assigned);
+        commit(w, trial.added);
+        mark(trial.touch);
+      }
+    }
   }
   stats.dense_vertices_final = clusters.mesh().n_vertices();
   stats.dense_triangles_final = clusters.mesh().n_faces();

@@ -7,6 +7,7 @@
 #include "hpdsmt/mt/build_mt.h"
 
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include <cmath>
 #include <limits>
@@ -154,6 +155,42 @@ TEST(BuildMt, Deterministic) {
   const BuildResult c = build_mt(mesh, sample_hierarchy(mesh, opt));
   EXPECT_FALSE(c.mt.samples.size() == a.mt.samples.size() &&
                c.mt.samples.front().position == a.mt.samples.front().position);
+}
+
+// The decimation tries windows of steps in parallel and applies a try only where no earlier
+// step of the window changed what it read (docs/build-mt.md, "Speculative removals"): the MT
+// must be the one of the steps taken one by one, whatever the number of threads.
+TEST(BuildMt, ParallelTriesGiveTheSequentialMt) {
+  // Some 5,000 samples: windows of up to 19 steps, cluster refinements and dropped tries.
+  const TriangleMesh mesh = TriangleMesh::from_soup(double_torus());
+  SamplingOptions opt;
+  opt.finest_radius = 0.08;
+  const SamplingResult sampling = sample_hierarchy(mesh, opt);
+  ASSERT_GT(sampling.samples.size(), 2000u);
+  const auto build_in = [&](int threads) {
+    tbb::task_arena arena(threads);
+    return arena.execute([&] { return build_mt(mesh, sampling); });
+  };
+  const BuildResult one = build_in(1);
+  EXPECT_EQ(one.stats.steps_from_tries, 0u);
+  for (const int threads : {2, 4}) {
+    const BuildResult many = build_in(threads);
+    EXPECT_GT(many.stats.steps_from_tries, sampling.samples.size() / 2) << threads << " threads";
+    EXPECT_GT(many.stats.tries_dropped, 0u) << threads << " threads";
+    EXPECT_GT(many.stats.refinements, 0u);
+    EXPECT_EQ(many.stats.removed, one.stats.removed);
+    EXPECT_EQ(many.stats.refinements, one.stats.refinements);
+    EXPECT_EQ(many.stats.dense_vertices_final, one.stats.dense_vertices_final);
+    ASSERT_EQ(many.mt.triangles.size(), one.mt.triangles.size()) << threads << " threads";
+    for (std::size_t i = 0; i < one.mt.triangles.size(); ++i) {
+      ASSERT_EQ(many.mt.triangles[i].vertices, one.mt.triangles[i].vertices) << i;
+      ASSERT_EQ(many.mt.triangles[i].creator, one.mt.triangles[i].creator) << i;
+      ASSERT_EQ(many.mt.triangles[i].destroyer, one.mt.triangles[i].destroyer) << i;
+    }
+    ASSERT_EQ(many.mt.nodes.size(), one.mt.nodes.size());
+    for (std::size_t j = 0; j < one.mt.nodes.size(); ++j) ASSERT_EQ(many.mt.nodes[j].sample, one.mt.nodes[j].sample);
+    EXPECT_EQ(check_mt(many.mt), "");
+  }
 }
 
 // Cluster refinement (§6.4.1) is what turns the shape failures of the dense mesh's coarse
