@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // `hpdsmt build MESH -o MODEL.hmt`: sampling, initial mesh, dense mesh and Algorithm 1 (issue 4).
 #include <tbb/global_control.h>
+#include <tbb/parallel_invoke.h>
 
 #include <cstdio>
 #include <memory>
@@ -85,13 +86,16 @@ int run_build(BuildArgs& args) {
     TriangleSoup all;
     for (const MtSample& x : built.mt.samples) all.points.push_back(x.position);
     for (const MtTriangle& t : built.mt.triangles) all.triangles.push_back(t.vertices);
-    const BoundViolations v = count_bound_violations(all, args.sampling.ratio);
+    BoundViolations v;
+    QualityStats quality;
+    tbb::parallel_invoke([&] { v = count_bound_violations(all, args.sampling.ratio); },
+                         [&] { quality = triangle_quality(all); });
     meta["mt_quality"] = {{"triangles", v.triangles},
                           {"violating_triangles", v.violating_triangles},
                           {"above_aspect_ratio_bound", v.above_aspect_ratio_bound},
                           {"below_min_angle_bound", v.below_min_angle_bound},
                           {"above_max_angle_bound", v.above_max_angle_bound},
-                          {"share_min_angle_below_30", triangle_quality(all).share_min_angle_below_30}};
+                          {"share_min_angle_below_30", quality.share_min_angle_below_30}};
   }
   meta["nodes"] = built.mt.nodes.size();
   meta["arcs"] = built.mt.arcs.size();

@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <numeric>
 #include <queue>
 #include <span>
 #include <sstream>
@@ -16,6 +17,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 #include <tbb/task_arena.h>
 
 #include "hpdsmt/mesh/exceptions.h"
@@ -633,7 +635,7 @@ SharpCreases sharp_creases(const TriangleMesh& mesh, double degrees) {
 }
 
 // Directed boundary edges of a triangle set: edges whose reverse is not in the set, sorted.
-std::vector<std::pair<std::uint32_t, std::uint32_t>> boundary_edges(const std::vector<Tri>& tris) {
+std::vector<std::pair<std::uint32_t, std::uint32_t>> boundary_edges(std::span<const Tri> tris) {
   using DirectedEdge = std::pair<std::uint32_t, std::uint32_t>;
   std::vector<DirectedEdge> edges;
   edges.reserve(3 * tris.size());
@@ -1119,20 +1121,36 @@ std::string check_mt(const MultiTriangulation& mt) {
   std::ostringstream msg;
   if (mt.nodes.size() < 2) return "fewer than two nodes";
   const auto n_nodes = static_cast<std::uint32_t>(mt.nodes.size());
-  std::vector<std::vector<Tri>> floor(n_nodes), created(n_nodes);
-  std::map<Tri, std::uint32_t> seen;
-  for (std::uint32_t i = 0; i < mt.triangles.size(); ++i) {
+  const auto n_triangles = static_cast<std::uint32_t>(mt.triangles.size());
+  // Every triangle but the first of its kind (same oriented triangle) gets the index of that
+  // first one: the triangles sorted by (canonical triple, index), in parallel.
+  std::vector<std::uint32_t> by_triangle(n_triangles);
+  std::iota(by_triangle.begin(), by_triangle.end(), 0U);
+  std::vector<Tri> key(n_triangles);
+  tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, n_triangles, 16384),
+                    [&](const tbb::blocked_range<std::uint32_t>& r) {
+                      for (std::uint32_t i = r.begin(); i < r.end(); ++i) key[i] = canonical(mt.triangles[i].vertices);
+                    });
+  tbb::parallel_sort(by_triangle.begin(), by_triangle.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return std::tie(key[a], a) < std::tie(key[b], b); });
+  std::vector<std::uint32_t> first_of_kind(n_triangles, none);
+  for (std::uint32_t k = 1; k < n_triangles; ++k) {
+    const std::uint32_t prev = by_triangle[k - 1];
+    if (key[by_triangle[k]] == key[prev]) {
+      first_of_kind[by_triangle[k]] = first_of_kind[prev] == none ? prev : first_of_kind[prev];
+    }
+  }
+  // The first triangle in index order with a bad node pair or an earlier twin.
+  for (std::uint32_t i = 0; i < n_triangles; ++i) {
     const MtTriangle& t = mt.triangles[i];
     if (!(t.creator < t.destroyer) || t.destroyer >= n_nodes) {
       msg << "triangle " << i << " has creator " << t.creator << " and destroyer " << t.destroyer;
       return msg.str();
     }
-    if (!seen.emplace(canonical(t.vertices), i).second) {
-      msg << "triangle " << i << " duplicates triangle " << seen[canonical(t.vertices)] << " (redundant MT)";
+    if (first_of_kind[i] != none) {
+      msg << "triangle " << i << " duplicates triangle " << first_of_kind[i] << " (redundant MT)";
       return msg.str();
     }
-    created[t.creator].push_back(t.vertices);
-    floor[t.destroyer].push_back(t.vertices);
   }
   std::size_t labelled = 0;
   for (std::size_t a = 0; a < mt.arcs.size(); ++a) {
@@ -1151,17 +1169,43 @@ std::string check_mt(const MultiTriangulation& mt) {
     labelled += arc.triangle_count;
   }
   if (labelled != mt.triangles.size()) return "some triangles label no arc";
+  // Each node's floor (the triangles it destroys) and modification (those it creates), grouped
+  // by node in flat arrays; the nodes are checked in parallel and the first failing one named.
+  const auto group_by = [&](auto node_of) {
+    std::vector<std::uint32_t> begin(n_nodes + 1, 0);
+    for (const MtTriangle& t : mt.triangles) ++begin[node_of(t) + 1];
+    std::partial_sum(begin.begin(), begin.end(), begin.begin());
+    std::vector<Tri> grouped(n_triangles);
+    std::vector<std::uint32_t> next(begin.begin(), begin.end() - 1);
+    for (const MtTriangle& t : mt.triangles) grouped[next[node_of(t)]++] = t.vertices;
+    return std::pair{std::move(begin), std::move(grouped)};
+  };
+  auto [floor_begin, floor] = group_by([](const MtTriangle& t) { return t.destroyer; });
+  auto [created_begin, created] = group_by([](const MtTriangle& t) { return t.creator; });
+  enum : std::uint8_t { fine = 0, lm1 = 1, lm2 = 2 };
+  std::vector<std::uint8_t> verdict(n_nodes, fine);
+  tbb::parallel_for(tbb::blocked_range<std::uint32_t>(1, n_nodes - 1, 256), [&](const tbb::blocked_range<std::uint32_t>& r) {
+    std::vector<Tri> common;
+    for (std::uint32_t j = r.begin(); j < r.end(); ++j) {
+      const std::span<Tri> f(floor.data() + floor_begin[j], floor_begin[j + 1] - floor_begin[j]);
+      const std::span<Tri> c(created.data() + created_begin[j], created_begin[j + 1] - created_begin[j]);
+      std::sort(f.begin(), f.end());
+      std::sort(c.begin(), c.end());
+      if (boundary_edges(f) != boundary_edges(c)) {
+        verdict[j] = lm1;
+        continue;
+      }
+      common.clear();
+      std::set_intersection(f.begin(), f.end(), c.begin(), c.end(), std::back_inserter(common));
+      if (!common.empty()) verdict[j] = lm2;
+    }
+  });
   for (std::uint32_t j = 1; j + 1 < n_nodes; ++j) {
-    std::sort(floor[j].begin(), floor[j].end());
-    std::sort(created[j].begin(), created[j].end());
-    if (boundary_edges(floor[j]) != boundary_edges(created[j])) {
+    if (verdict[j] == lm1) {
       msg << "node " << j << ": the floor and the modification have different boundaries (LM1)";
       return msg.str();
     }
-    std::vector<Tri> common;
-    std::set_intersection(floor[j].begin(), floor[j].end(), created[j].begin(), created[j].end(),
-                          std::back_inserter(common));
-    if (!common.empty()) {
+    if (verdict[j] == lm2) {
       msg << "node " << j << ": the floor and the modification share a triangle (LM2)";
       return msg.str();
     }

@@ -193,6 +193,63 @@ TEST(BuildMt, ParallelTriesGiveTheSequentialMt) {
   }
 }
 
+// check_mt finds each kind of broken MT (the CLI runs it on every build before writing).
+TEST(BuildMt, CheckFindsBrokenMts) {
+  const TriangleMesh mesh = TriangleMesh::from_soup(icosphere(3));
+  SamplingOptions opt;
+  opt.finest_radius = 0.2;
+  const BuildResult built = build_mt(mesh, sample_hierarchy(mesh, opt));
+  ASSERT_EQ(check_mt(built.mt), "");
+  const MultiTriangulation& good = built.mt;
+  // A node created after the root, with some triangles in its floor and its modification.
+  const std::uint32_t j = 1;
+  std::uint32_t made_by_j = MultiTriangulation::invalid;
+  for (std::uint32_t i = 0; i < good.triangles.size(); ++i) {
+    if (good.triangles[i].creator == j && made_by_j == MultiTriangulation::invalid) made_by_j = i;
+  }
+  ASSERT_NE(made_by_j, MultiTriangulation::invalid);
+  const auto expect_problem = [&](MultiTriangulation mt, const char* what, const std::string& needle) {
+    const std::string problem = check_mt(mt);
+    EXPECT_NE(problem.find(needle), std::string::npos) << what << ": got \"" << problem << "\"";
+  };
+  {
+    MultiTriangulation mt = good;  // a triangle destroyed before it is created
+    std::swap(mt.triangles[made_by_j].creator, mt.triangles[made_by_j].destroyer);
+    expect_problem(mt, "reversed triangle", "triangle " + std::to_string(made_by_j) + " has creator");
+  }
+  {
+    MultiTriangulation mt = good;  // the same triangle twice (rotated), as if created again later
+    MtTriangle copy = mt.triangles[made_by_j];
+    copy.vertices = {copy.vertices[1], copy.vertices[2], copy.vertices[0]};
+    mt.triangles.push_back(copy);
+    expect_problem(mt, "duplicate", "triangle " + std::to_string(mt.triangles.size() - 1) + " duplicates triangle " +
+                                        std::to_string(made_by_j));
+  }
+  {
+    MultiTriangulation mt = good;  // an arc against the node order
+    std::swap(mt.arcs[0].from, mt.arcs[0].to);
+    expect_problem(mt, "arc order", "arc 0 goes from node");
+  }
+  {
+    MultiTriangulation mt = good;  // an arc labelled by a triangle of another arc
+    ASSERT_GT(mt.arcs.size(), 1u);
+    std::swap(mt.arc_triangles[mt.arcs[0].first_triangle], mt.arc_triangles[mt.arcs[1].first_triangle]);
+    expect_problem(mt, "arc label", "is labelled by a triangle it does not carry");
+  }
+  {
+    MultiTriangulation mt = good;  // a triangle on no arc
+    mt.arcs.back().triangle_count -= 1;
+    expect_problem(mt, "unlabelled", "some triangles label no arc");
+  }
+  {
+    MultiTriangulation mt = good;  // node j's modification no longer fits its floor
+    auto& t = mt.triangles[made_by_j].vertices;
+    std::swap(t[1], t[2]);
+    expect_problem(mt, "LM1", "node " + std::to_string(j) + ": the floor and the modification have different "
+                                                             "boundaries (LM1)");
+  }
+}
+
 // Cluster refinement (§6.4.1) is what turns the shape failures of the dense mesh's coarse
 // Voronoi cells into removals: without it far more vertices stay.
 TEST(BuildMt, ClusterRefinementRescuesRemovals) {
