@@ -708,6 +708,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
                                                       : sampling.levels.back().covering_radius;
       TopologyRecoveryOptions ropt;
       ropt.max_rounds = options.topology_recovery_rounds;
+      ropt.rdt = rdt_options;
       TopologyRecoveryResult rec = recover_topology(input, sampling.samples, std::move(rdt), sampling.ratio,
                                                     sampling.finest_radius, covering, ropt);
       stats.recovery_rounds = static_cast<std::size_t>(rec.rounds);

@@ -29,6 +29,9 @@ namespace hpdsmt {
 
 struct TopologyRecoveryOptions {
   int max_rounds = 8;  ///< finer levels tried before giving up
+  /// For the restricted Delaunay triangulations of the rounds. A circumradius filter valid for
+  /// the given samples stays valid: inserted points only shrink the covering radius.
+  RestrictedDelaunayOptions rdt;
 };
 
 struct TopologyRecoveryResult {
