@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Seed sweep of the Table 1 "Ours" bunny00 rows (issue 5): for each seed, hpdsmt build, then
+# hpdsmt extract --triangles 148 / 388 / 736 (the uniform front closest to the count) and
+# hpdsmt stats --reference (min angle, max aspect ratio, two-sided Hausdorff in % of the
+# diagonal). Prints one line per seed and count. Usage:
+#   bench/seed_sweep.sh [SEED ...]        # default: seeds 1..12
+# Environment: BUILD_DIR (default build), HPDSMT_DATA_DIR (default ../shared/data),
+# OUT_DIR (default a temporary folder, removed at the end).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+hpdsmt="${BUILD_DIR:-build}/bin/hpdsmt"
+input="${HPDSMT_DATA_DIR:-../shared/data}/bunny00.off"
+[ -x "$hpdsmt" ] || { echo "seed_sweep: $hpdsmt not built" >&2; exit 1; }
+[ -f "$input" ] || { echo "seed_sweep: $input not found (set HPDSMT_DATA_DIR)" >&2; exit 1; }
+out="${OUT_DIR:-$(mktemp -d)}"
+[ -n "${OUT_DIR:-}" ] || trap 'rm -rf "$out"' EXIT
+seeds=("$@")
+[ ${#seeds[@]} -gt 0 ] || seeds=(1 2 3 4 5 6 7 8 9 10 11 12)
+echo "seed requested triangles min_angle max_aspect hausdorff_percent"
+for seed in "${seeds[@]}"; do
+  "$hpdsmt" build "$input" -o "$out/s$seed.hmt" --seed "$seed" -q > /dev/null
+  for n in 148 388 736; do
+    "$hpdsmt" extract "$out/s$seed.hmt" -o "$out/s${seed}_$n.off" --triangles "$n" > /dev/null
+    "$hpdsmt" stats "$out/s${seed}_$n.off" --reference "$input" --json | python3 -c "
+import json, sys
+s = json.load(sys.stdin)
+print($seed, $n, s['triangles'], round(s['min_angle']['min'], 2), round(s['aspect_ratio']['max'], 3),
+      round(s['hausdorff']['max'], 3))"
+  done
+done
