@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <numbers>
 #include <numeric>
 #include <queue>
@@ -408,10 +407,10 @@ class Clustering {
 
  public:
   /// A clustering's removal tried without changing it (§ "Speculative removals" in
-  /// docs/build-mt.md): the labels the growth gives V_p, over the clustering's, valid for one
-  /// stamp. One per thread.
-  // The vertices of V_p in a small open-addressing table (a few dozen to a few thousand
-  // entries, so it stays in cache), each with its label and its best pending seed.
+  /// docs/build-mt.md): the labels the growth gives V_p, over the clustering's, until the
+  /// next try. One per thread. V_p's vertices sit in a small open-addressing table (a few
+  /// dozen to a few thousand entries, so it stays in cache), each with its label and its best
+  /// pending seed.
   class Overlay {
     friend class Clustering;
     struct Slot {
@@ -967,12 +966,17 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     return (verdict == Verdict::shape || verdict == Verdict::not_disk) && options.refinement_levels > 0 &&
            cluster_size <= options.refinement_max_cluster;
   };
-  const auto step = [&](std::uint32_t w, std::vector<std::uint32_t>& touch) {
-    // St(p_w, D_w), read before the clusters change.
-    const std::vector<Tri> star_d = clusters.star(w, &touch);
+  // St(p_w, C), sorted (as St(p_w, D_w) is).
+  const auto star_in_c = [&](std::uint32_t w) {
     std::vector<Tri> star_c;
     for (const Combination::Entry& e : current.incident(w)) star_c.push_back(e.t);
     std::sort(star_c.begin(), star_c.end());
+    return star_c;
+  };
+  const auto step = [&](std::uint32_t w, std::vector<std::uint32_t>& touch) {
+    // St(p_w, D_w), read before the clusters change.
+    const std::vector<Tri> star_d = clusters.star(w, &touch);
+    const std::vector<Tri> star_c = star_in_c(w);
 
     if (star_d != star_c || star_c.empty()) {
       ++stats.kept_mismatch;
@@ -1019,9 +1023,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   };
   const auto try_step = [&](std::uint32_t w, Clustering::Overlay& overlay, Trial& trial) {
     const std::vector<Tri> star_d = clusters.star(w, overlay, &trial.touch);
-    std::vector<Tri> star_c;
-    for (const Combination::Entry& e : current.incident(w)) star_c.push_back(e.t);
-    std::sort(star_c.begin(), star_c.end());
+    const std::vector<Tri> star_c = star_in_c(w);
     if (star_d != star_c || star_c.empty()) {
       trial.kind = Trial::Kind::mismatch;
       return;

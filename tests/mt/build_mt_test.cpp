@@ -44,6 +44,27 @@ double front_bound(const MultiTriangulation& mt, std::uint32_t applied) {
   return bound;
 }
 
+// The same MT: the same triangles (vertices, creator, destroyer) and nodes, in the same order.
+::testing::AssertionResult same_mt(const MultiTriangulation& a, const MultiTriangulation& b) {
+  if (a.triangles.size() != b.triangles.size()) {
+    return ::testing::AssertionFailure() << a.triangles.size() << " vs " << b.triangles.size() << " triangles";
+  }
+  for (std::size_t i = 0; i < a.triangles.size(); ++i) {
+    const MtTriangle& x = a.triangles[i];
+    const MtTriangle& y = b.triangles[i];
+    if (x.vertices != y.vertices || x.creator != y.creator || x.destroyer != y.destroyer) {
+      return ::testing::AssertionFailure() << "triangle " << i << " differs";
+    }
+  }
+  if (a.nodes.size() != b.nodes.size()) {
+    return ::testing::AssertionFailure() << a.nodes.size() << " vs " << b.nodes.size() << " nodes";
+  }
+  for (std::size_t j = 0; j < a.nodes.size(); ++j) {
+    if (a.nodes[j].sample != b.nodes[j].sample) return ::testing::AssertionFailure() << "node " << j << " differs";
+  }
+  return ::testing::AssertionSuccess();
+}
+
 BuildResult check_build(const TriangleMesh& mesh, const SamplingResult& sampling, const Expect& expect,
                         const char* name) {
   BuildResult b = build_mt(mesh, sampling);
@@ -142,14 +163,7 @@ TEST(BuildMt, Deterministic) {
   opt.seed = 7;
   const BuildResult a = build_mt(mesh, sample_hierarchy(mesh, opt));
   const BuildResult b = build_mt(mesh, sample_hierarchy(mesh, opt));
-  ASSERT_EQ(a.mt.triangles.size(), b.mt.triangles.size());
-  for (std::size_t i = 0; i < a.mt.triangles.size(); ++i) {
-    ASSERT_EQ(a.mt.triangles[i].vertices, b.mt.triangles[i].vertices) << i;
-    ASSERT_EQ(a.mt.triangles[i].creator, b.mt.triangles[i].creator) << i;
-    ASSERT_EQ(a.mt.triangles[i].destroyer, b.mt.triangles[i].destroyer) << i;
-  }
-  ASSERT_EQ(a.mt.nodes.size(), b.mt.nodes.size());
-  for (std::size_t j = 0; j < a.mt.nodes.size(); ++j) EXPECT_EQ(a.mt.nodes[j].sample, b.mt.nodes[j].sample);
+  ASSERT_TRUE(same_mt(a.mt, b.mt));
   // Another seed gives another MT (the seed reaches every random step).
   opt.seed = 8;
   const BuildResult c = build_mt(mesh, sample_hierarchy(mesh, opt));
@@ -181,14 +195,7 @@ TEST(BuildMt, ParallelTriesGiveTheSequentialMt) {
     EXPECT_EQ(many.stats.removed, one.stats.removed);
     EXPECT_EQ(many.stats.refinements, one.stats.refinements);
     EXPECT_EQ(many.stats.dense_vertices_final, one.stats.dense_vertices_final);
-    ASSERT_EQ(many.mt.triangles.size(), one.mt.triangles.size()) << threads << " threads";
-    for (std::size_t i = 0; i < one.mt.triangles.size(); ++i) {
-      ASSERT_EQ(many.mt.triangles[i].vertices, one.mt.triangles[i].vertices) << i;
-      ASSERT_EQ(many.mt.triangles[i].creator, one.mt.triangles[i].creator) << i;
-      ASSERT_EQ(many.mt.triangles[i].destroyer, one.mt.triangles[i].destroyer) << i;
-    }
-    ASSERT_EQ(many.mt.nodes.size(), one.mt.nodes.size());
-    for (std::size_t j = 0; j < one.mt.nodes.size(); ++j) ASSERT_EQ(many.mt.nodes[j].sample, one.mt.nodes[j].sample);
+    ASSERT_TRUE(same_mt(many.mt, one.mt)) << threads << " threads";
     EXPECT_EQ(check_mt(many.mt), "");
   }
 }
