@@ -53,7 +53,9 @@ inline Point to_point(const Vec3& p) { return {p.x, p.y, p.z}; }
 // of |a| |b| |c| on the determinant; above the threshold below that bounds the error of the
 // centre by ~1e-9 of the cell's edge length. Flatter cells are constructed exactly (lazily:
 // intervals first) and rounded.
-inline Vec3 circumcenter(const std::array<Vec3, 4>& q, const ToExact& to_exact) {
+// The double-precision part, alone (no lazy exact object is made: threads may run it):
+// false for a cell too flat for it, which circumcenter() then constructs exactly.
+inline bool inexact_circumcenter(const std::array<Vec3, 4>& q, Vec3& center) {
   const Vec3 a = q[1] - q[0];
   const Vec3 b = q[2] - q[0];
   const Vec3 c = q[3] - q[0];
@@ -61,9 +63,13 @@ inline Vec3 circumcenter(const std::array<Vec3, 4>& q, const ToExact& to_exact) 
   const Vec3 ca = cross(c, a);
   const Vec3 ab = cross(a, b);
   const double det = dot(a, bc);
-  if (std::abs(det) > 1e-6 * norm(a) * norm(b) * norm(c)) {
-    return q[0] + (squared_norm(a) * bc + squared_norm(b) * ca + squared_norm(c) * ab) / (2.0 * det);
-  }
+  if (!(std::abs(det) > 1e-6 * norm(a) * norm(b) * norm(c))) return false;
+  center = q[0] + (squared_norm(a) * bc + squared_norm(b) * ca + squared_norm(c) * ab) / (2.0 * det);
+  return true;
+}
+
+inline Vec3 circumcenter(const std::array<Vec3, 4>& q, const ToExact& to_exact) {
+  if (Vec3 center; inexact_circumcenter(q, center)) return center;
   const ExactKernel::Point_3 e = CGAL::circumcenter(to_exact(to_point(q[0])), to_exact(to_point(q[1])),
                                                     to_exact(to_point(q[2])), to_exact(to_point(q[3])));
   return {CGAL::to_double(e.x()), CGAL::to_double(e.y()), CGAL::to_double(e.z())};

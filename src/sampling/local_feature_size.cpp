@@ -9,6 +9,11 @@
 #include <numeric>
 #include <string>
 #include <utility>
+#include <cstdio>
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
 
 #include "geometry/delaunay_3.h"
 #include "hpdsmt/mesh/exceptions.h"
@@ -149,7 +154,9 @@ LfsEstimate estimate_local_feature_size(const TriangleMesh& mesh, const LfsOptio
     for (std::uint32_t g = 0; g < groups.size(); ++g) {
       sites.emplace_back(to_point(points[groups.order[groups.begin[g]]]), g);
     }
+    auto t0_=std::chrono::steady_clock::now();
     dt.insert(sites.begin(), sites.end());  // spatially sorted with a fixed seed
+
   }
 
   if (dt.dimension() < 3) {
@@ -157,39 +164,84 @@ LfsEstimate estimate_local_feature_size(const TriangleMesh& mesh, const LfsOptio
     result.per_vertex.assign(n, diagonal);
     result.hull_vertices = n;
   } else {
-    // Voronoi vertices: one circumcenter per finite cell, computed from the corners in
-    // lexicographic order so that it does not depend on the cell's vertex order.
-    const ToExact to_exact;
-    std::vector<Vec3> centers;
-    centers.reserve(dt.number_of_finite_cells());
-    for (const Delaunay::Cell_handle c : dt.all_cell_handles()) {
-      if (dt.is_infinite(c)) {
-        c->info() = std::numeric_limits<std::uint32_t>::max();
-        continue;
+    // The cells, numbered; each vertex group's incident cells in flat arrays (one pass over
+    // the cells: CGAL's incident_cells marks cells as it goes, so it cannot run in threads).
+    std::vector<Delaunay::Cell_handle> all_cells;
+    all_cells.reserve(dt.number_of_cells());
+    for (const Delaunay::Cell_handle c : dt.all_cell_handles()) all_cells.push_back(c);
+    const auto n_cells = static_cast<std::uint32_t>(all_cells.size());
+    std::vector<std::uint32_t> first(groups.size() + 1, 0);
+    for (const Delaunay::Cell_handle& c : all_cells) {
+      for (int k = 0; k < 4; ++k) {
+        if (!dt.is_infinite(c->vertex(k))) ++first[c->vertex(k)->info() + 1];
       }
+    }
+    for (std::uint32_t g = 0; g < groups.size(); ++g) first[g + 1] += first[g];
+    std::vector<std::uint32_t> incident(first.back());
+    {
+      std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
+      for (std::uint32_t i = 0; i < n_cells; ++i) {
+        for (int k = 0; k < 4; ++k) {
+          const Delaunay::Vertex_handle v = all_cells[i]->vertex(k);
+          if (!dt.is_infinite(v)) incident[fill[v->info()]++] = i;
+        }
+      }
+    }
+
+    // Voronoi vertices: one circumcenter per finite cell, computed from the corners in
+    // lexicographic order so that it does not depend on the cell's vertex order; in
+    // parallel, except the flat cells, whose exact construction runs after, in one thread.
+    const ToExact to_exact;
+    std::vector<Vec3> centers(n_cells);
+    std::vector<char> infinite(n_cells, 0);
+    std::vector<char> flat(n_cells, 0);
+    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, n_cells, 4096),
+                      [&](const tbb::blocked_range<std::uint32_t>& range) {
+                        for (std::uint32_t i = range.begin(); i < range.end(); ++i) {
+                          const Delaunay::Cell_handle c = all_cells[i];
+                          if (dt.is_infinite(c)) {
+                            infinite[i] = 1;
+                            continue;
+                          }
+                          std::array<Vec3, 4> q;
+                          for (int k = 0; k < 4; ++k) q[static_cast<std::size_t>(k)] = to_vec3(c->vertex(k)->point());
+                          std::sort(q.begin(), q.end(), lex_less);
+                          if (!inexact_circumcenter(q, centers[i])) flat[i] = 1;
+                        }
+                      });
+    for (std::uint32_t i = 0; i < n_cells; ++i) {
+      if (flat[i] == 0) continue;
       std::array<Vec3, 4> q;
-      for (int k = 0; k < 4; ++k) q[static_cast<std::size_t>(k)] = to_vec3(c->vertex(k)->point());
+      for (int k = 0; k < 4; ++k) q[static_cast<std::size_t>(k)] = to_vec3(all_cells[i]->vertex(k)->point());
       std::sort(q.begin(), q.end(), lex_less);
-      c->info() = static_cast<std::uint32_t>(centers.size());
-      centers.push_back(circumcenter(q, to_exact));
+      centers[i] = circumcenter(q, to_exact);
     }
 
     std::vector<double> group_lfs(groups.size(), diagonal);
     std::vector<char> group_on_hull(groups.size(), 0);
-    std::vector<Delaunay::Cell_handle> cells;
-    std::vector<Vec3> voronoi;
-    std::vector<Vec3> terms;
-    for (const Delaunay::Vertex_handle vh : dt.finite_vertex_handles()) {
-      const std::uint32_t g = vh->info();
-      const Vec3 p = to_vec3(vh->point());
+    struct Scratch {
+      std::vector<Delaunay::Cell_handle> hull_cells;
+      std::vector<Vec3> voronoi;
+      std::vector<Vec3> terms;
+    };
+    tbb::enumerable_thread_specific<Scratch> scratch;
+    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, groups.size(), 1024),
+                      [&](const tbb::blocked_range<std::uint32_t>& range) {
+      Scratch& local = scratch.local();
+      std::vector<Delaunay::Cell_handle>& cells = local.hull_cells;
+      std::vector<Vec3>& voronoi = local.voronoi;
+      std::vector<Vec3>& terms = local.terms;
+      for (std::uint32_t g = range.begin(); g < range.end(); ++g) {
+      const Vec3 p = points[groups.order[groups.begin[g]]];
       cells.clear();
-      dt.incident_cells(vh, std::back_inserter(cells));
       voronoi.clear();
       bool on_hull = false;
-      for (const Delaunay::Cell_handle& c : cells) {
-        if (dt.is_infinite(c)) {
+      for (std::uint32_t k = first[g]; k < first[g + 1]; ++k) {
+        const std::uint32_t c = incident[k];
+        if (infinite[c] != 0) {
           on_hull = true;
-        } else if (const Vec3& cc = centers[c->info()]; is_finite(cc)) {
+          cells.push_back(all_cells[c]);
+        } else if (const Vec3& cc = centers[c]; is_finite(cc)) {
           voronoi.push_back(cc);  // guard only: flat cells are constructed exactly, see circumcenter
         }
       }
@@ -237,7 +289,8 @@ LfsEstimate estimate_local_feature_size(const TriangleMesh& mesh, const LfsOptio
       }
       group_lfs[g] = std::min(lfs, diagonal);
       group_on_hull[g] = on_hull ? 1 : 0;
-    }
+      }
+    });
 
     result.per_vertex.assign(n, diagonal);
     for (std::uint32_t g = 0; g < groups.size(); ++g) {

@@ -2,10 +2,10 @@
 // Internal: a uniform grid hash over points for neighbour queries within one cell size.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include "hpdsmt/mesh/vec3.h"
@@ -14,27 +14,40 @@ namespace hpdsmt {
 
 // Uniform grid hash over cells of size h; neighbours within h are in the 27 cells around, and
 // those within a <= h / 2 in the (at most 2 x 2 x 2) cells meeting the cube [p - a, p + a].
+// The cells are found through an open-addressing table (linear probing) of their keys; a
+// cell lists its points in insertion order.
 class PointGrid {
  public:
   /// An empty grid with cells of size h (0: none yet).
   explicit PointGrid(double h = 0.0) : h_(h) {}
   PointGrid(const std::vector<Vec3>& points, double h) : h_(h) {
-    for (std::uint32_t i = 0; i < points.size(); ++i) cells_[key(cell(points[i]))].push_back(i);
+    for (std::uint32_t i = 0; i < points.size(); ++i) insert(i, points[i]);
   }
   PointGrid(const std::vector<Vec3>& points, const std::vector<std::uint32_t>& ids, double h) : h_(h) {
     for (std::uint32_t id : ids) insert(id, points[id]);
   }
   /// Adds point `id` at p (for grids that grow as points are accepted).
-  void insert(std::uint32_t id, const Vec3& p) { cells_[key(cell(p))].push_back(id); }
+  void insert(std::uint32_t id, const Vec3& p) {
+    if (2 * (lists_.size() + 1) > keys_.size()) grow();
+    const std::uint64_t k = key(cell(p));
+    std::size_t slot = home(k);
+    while (keys_[slot] != k && keys_[slot] != kEmpty) slot = (slot + 1) & mask_;
+    if (keys_[slot] == kEmpty) {
+      keys_[slot] = k;
+      lists_of_[slot] = static_cast<std::uint32_t>(lists_.size());
+      lists_.emplace_back();
+    }
+    lists_[lists_of_[slot]].push_back(id);
+  }
   template <class F>
   void for_each_near(const Vec3& p, F&& f) const {
     const auto c = cell(p);
     for (long dx = -1; dx <= 1; ++dx) {
       for (long dy = -1; dy <= 1; ++dy) {
         for (long dz = -1; dz <= 1; ++dz) {
-          const auto it = cells_.find(key({c[0] + dx, c[1] + dy, c[2] + dz}));
-          if (it == cells_.end()) continue;
-          for (std::uint32_t j : it->second) f(j);
+          const std::vector<std::uint32_t>* list = find(key({c[0] + dx, c[1] + dy, c[2] + dz}));
+          if (list == nullptr) continue;
+          for (std::uint32_t j : *list) f(j);
         }
       }
     }
@@ -58,9 +71,9 @@ class PointGrid {
     for (long i = lo[0]; i <= hi[0]; ++i) {
       for (long j = lo[1]; j <= hi[1]; ++j) {
         for (long k = lo[2]; k <= hi[2]; ++k) {
-          const auto it = cells_.find(key({i, j, k}));
-          if (it == cells_.end()) continue;
-          for (std::uint32_t id : it->second) {
+          const std::vector<std::uint32_t>* list = find(key({i, j, k}));
+          if (list == nullptr) continue;
+          for (std::uint32_t id : *list) {
             if (pred(id)) return true;
           }
         }
@@ -75,9 +88,9 @@ class PointGrid {
     for (long dx = -1; dx <= 1; ++dx) {
       for (long dy = -1; dy <= 1; ++dy) {
         for (long dz = -1; dz <= 1; ++dz) {
-          const auto it = cells_.find(key({c[0] + dx, c[1] + dy, c[2] + dz}));
-          if (it == cells_.end()) continue;
-          for (std::uint32_t j : it->second) {
+          const std::vector<std::uint32_t>* list = find(key({c[0] + dx, c[1] + dy, c[2] + dz}));
+          if (list == nullptr) continue;
+          for (std::uint32_t j : *list) {
             if (pred(j)) return true;
           }
         }
@@ -95,8 +108,42 @@ class PointGrid {
     const auto u = [](long v) { return static_cast<std::uint64_t>(v) & 0x1fffffULL; };
     return (u(c[0]) << 42) | (u(c[1]) << 21) | u(c[2]);
   }
+  // Keys use 63 bits, so this is none.
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+  [[nodiscard]] std::size_t home(std::uint64_t k) const {
+    return static_cast<std::size_t>((k * 0x9e3779b97f4a7c15ULL) >> shift_);
+  }
+  [[nodiscard]] const std::vector<std::uint32_t>* find(std::uint64_t k) const {
+    if (keys_.empty()) return nullptr;
+    for (std::size_t slot = home(k);; slot = (slot + 1) & mask_) {
+      if (keys_[slot] == k) return &lists_[lists_of_[slot]];
+      if (keys_[slot] == kEmpty) return nullptr;
+    }
+  }
+  // Doubles the table (at least 64 slots), keeping the load at most 1/2.
+  void grow() {
+    const std::size_t capacity = std::max<std::size_t>(64, 2 * keys_.size());
+    std::vector<std::uint64_t> old_keys(capacity, kEmpty);
+    std::vector<std::uint32_t> old_lists(capacity, 0);
+    old_keys.swap(keys_);
+    old_lists.swap(lists_of_);
+    mask_ = capacity - 1;
+    shift_ = 64;
+    for (std::size_t c = capacity; c > 1; c >>= 1) --shift_;
+    for (std::size_t s = 0; s < old_keys.size(); ++s) {
+      if (old_keys[s] == kEmpty) continue;
+      std::size_t slot = home(old_keys[s]);
+      while (keys_[slot] != kEmpty) slot = (slot + 1) & mask_;
+      keys_[slot] = old_keys[s];
+      lists_of_[slot] = old_lists[s];
+    }
+  }
   double h_;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
+  std::vector<std::uint64_t> keys_;       // per slot, a cell key or kEmpty
+  std::vector<std::uint32_t> lists_of_;   // per used slot, its cell's index in lists_
+  std::vector<std::vector<std::uint32_t>> lists_;
+  std::size_t mask_ = 0;
+  int shift_ = 64;
 };
 
 

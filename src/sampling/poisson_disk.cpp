@@ -15,6 +15,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/parallel_sort.h>
 #include <tbb/task_arena.h>
 
@@ -109,8 +110,14 @@ class LevelSampler {
   /// Per face, the registered neighbourhoods with entry radius below the current level's
   /// flood limit, in sample order.
   [[nodiscard]] const std::vector<std::vector<Ball>>& disks() const { return disks_; }
-  /// The faces whose list holds a sample of the last level run, in no particular order.
-  [[nodiscard]] const std::vector<std::uint32_t>& touched() const { return touched_; }
+  /// The faces whose list holds a sample of the last level run, in increasing order (the
+  /// sampler's numbering follows a space-filling curve: neighbouring faces' data are near).
+  [[nodiscard]] const std::vector<std::uint32_t>& touched() {
+    tbb::parallel_sort(touched_.begin(), touched_.end());
+    return touched_;
+  }
+  /// The samples' positions, contiguous.
+  [[nodiscard]] const std::vector<Vec3>& positions() const { return pos_; }
 
   /// Samples level `level` at `radius`; its new samples flood up to `flood_limit` (the
   /// previous level's radius, >= radius).
@@ -293,7 +300,7 @@ class LevelSampler {
         for (std::size_t b = 0; k < j; ++k) {
           ++info.darts;
           if (b < batch.size() && batch[b] == k) {
-            if (!try_insert(darts[k].where, floods_[b], batch_first, level, info)) ++info.rejected_darts;
+            if (!try_insert(darts[k].where, floods_[b], held_[b] != 0, batch_first, level, info)) ++info.rejected_darts;
             ++b;
           } else {
             ++info.rejected_darts;
@@ -352,10 +359,13 @@ class LevelSampler {
   template <class Darts>
   void flood_batch_of(const Darts& darts, const std::vector<std::uint32_t>& batch) {
     if (floods_.size() < batch.size()) floods_.resize(batch.size());
+    held_.resize(batch.size());
     const auto flood = [&](std::size_t b, NeighborhoodQuery& query) {
       const SurfacePoint& where = darts[batch[b]].where;
-      const auto& reach = query.entry_radii(point(where.face, where.u, where.v), where.face, flood_limit_);
+      const Vec3 q = point(where.face, where.u, where.v);
+      const auto& reach = query.entry_radii(q, where.face, flood_limit_);
       floods_[b].assign(reach.begin(), reach.end());
+      held_[b] = holds_sample(q, reach) ? 1 : 0;
     };
     if (batch.size() <= 1) {
       for (std::size_t b = 0; b < batch.size(); ++b) flood(b, queries_.local());
@@ -670,7 +680,10 @@ class LevelSampler {
         std::swap(poly, clipped);
         std::swap(dist2, clipped_dist2);
         inside = outside == 0;
-        if (inside) break;  // further clipping keeps it inside ball i
+        // Further clipping keeps it inside ball i. For a bound, the cell is clipped in full:
+        // the bound is then the face's exact covering distance (up to the enter radii), and
+        // at the later levels more faces skip their test.
+        if (inside && bound == nullptr) break;
       }
       if (!inside && outside > 0 && n > 0) return false;
       if (bound != nullptr && n > 0) {
@@ -772,21 +785,29 @@ class LevelSampler {
   // `reach`: the entry radii of the point's neighbourhood up to the flood limit (for the
   // later levels and the grading), as entry_radii gives them.
   // `since`: the point lies in no neighbourhood of the samples before it.
-  bool try_insert(const SurfacePoint& where, std::span<const std::pair<std::uint32_t, double>> reach,
+  // True when N_r(q) holds a sample: the faces of N_r(q) are those of `reach` entered
+  // below r, first in the list.
+  bool holds_sample(const Vec3& q, std::span<const std::pair<std::uint32_t, double>> reach) const {
+    for (const auto& [g, enter] : reach) {
+      if (!(enter < radius_)) break;
+      for (std::uint32_t s : samples_in_face_[g]) {
+        if (squared_distance(pos_[s], q) < radius2_) return true;
+      }
+    }
+    return false;
+  }
+
+  // `held`: holds_sample(q, reach) over the samples before `since`. The samples since then
+  // (a batch's) are no closer than r to q, so they change neither test.
+  bool try_insert(const SurfacePoint& where, std::span<const std::pair<std::uint32_t, double>> reach, bool held,
                   std::uint32_t since, std::uint32_t level, SamplingLevel& info) {
     const Vec3 q = point(where.face, where.u, where.v);
     // q must lie in no existing sample's neighbourhood ...
     if (in_some_ball(where, since)) return false;
-    // ... and its own neighbourhood must hold no sample: the faces of N_r(q) are those
-    // entered below r, first in the list.
-    for (const auto& [g, enter] : reach) {
-      if (!(enter < radius_)) break;
-      for (std::uint32_t s : samples_in_face_[g]) {
-        if (squared_distance(pos_[s], q) < radius2_) {
-          ++info.asymmetric_rejections;
-          return false;
-        }
-      }
+    // ... and its own neighbourhood must hold no sample.
+    if (held) {
+      ++info.asymmetric_rejections;
+      return false;
     }
     const auto id = static_cast<std::uint32_t>(samples_.size());
     Sample smp;
@@ -833,6 +854,7 @@ class LevelSampler {
   std::vector<std::uint32_t> touched_level_;  // per face, the last level that added to its list
   std::vector<std::uint32_t> touched_;        // the faces it did so for, this level
   std::vector<std::vector<std::pair<std::uint32_t, double>>> floods_;  // of a dart batch
+  std::vector<char> held_;  // of a dart batch: N_r(dart) holds a sample from before the batch
   double total_area_ = 0.0;
   // Per face, an upper bound on the localized distance from its points to the nearest
   // sample, from the last coverage test of the whole face (+inf: unknown).
@@ -907,7 +929,8 @@ std::vector<std::uint32_t> grade_level(const TriangleMesh& mesh, const std::shar
   const double limit2 = limit * limit;
   const double limit2_margin = limit2 * (1.0 + 1e-9);
   // Conflicts are collected in parallel by fixed chunks of a; they are sorted afterwards.
-  constexpr std::uint32_t chunk = 256;
+  // (Few samples flood far: level 1's floods cover the whole mesh, one per chunk then.)
+  const std::uint32_t chunk = end - begin < 64 ? 1 : 256;
   const std::uint32_t n_chunks = (end + chunk - 1) / chunk;
   std::vector<std::vector<Conflict>> found(n_chunks);
   tbb::enumerable_thread_specific<NeighborhoodQuery> queries([&] { return NeighborhoodQuery(mesh, adjacency); });
@@ -949,7 +972,7 @@ std::vector<std::uint32_t> grade_level(const TriangleMesh& mesh, const std::shar
 // entry e, and d = max(e, |a - b|) < limit. Only faces whose list holds a new sample (each
 // new sample is in its own face's list, entry 0) can have one. The conflict set is the one
 // grade_level finds by flooding from every sample. `faces` lists those faces, each once.
-std::vector<std::uint32_t> grade_level_from_lists(std::vector<Sample>& samples,
+std::vector<std::uint32_t> grade_level_from_lists(std::vector<Sample>& samples, const std::vector<Vec3>& positions,
                                                   const std::vector<std::vector<std::uint32_t>>& samples_in_face,
                                                   const std::vector<std::vector<Ball>>& disks,
                                                   const std::vector<std::uint32_t>& faces, std::uint32_t begin,
@@ -972,7 +995,7 @@ std::vector<std::uint32_t> grade_level_from_lists(std::vector<Sample>& samples,
           if (b >= end) break;
           if (b == a) continue;
           if (!is_new(a) && !is_new(b)) continue;
-          const double d2 = squared_distance(ball.p, samples[b].position);
+          const double d2 = squared_distance(ball.p, positions[b]);
           if (!(d2 < limit2_margin)) continue;
           const double d = std::max(ball.enter, std::sqrt(d2));
           if (!(d < limit)) continue;
@@ -1005,12 +1028,21 @@ class ClosePairs {
       for (std::uint32_t i = 0; i < begin; ++i) grid_.insert(i, samples[i].position);
     }
     for (std::uint32_t j = begin; j < end; ++j) grid_.insert(j, samples[j].position);
-    for (std::uint32_t j = begin; j < end; ++j) {
-      const Vec3& pj = samples[j].position;
-      grid_.for_each_in_box(pj, alpha, [&](std::uint32_t i) {
-        if (i < j && squared_distance(samples[i].position, pj) < alpha2) pairs_.emplace_back(i, j);
-      });
-    }
+    // The new samples' pairs, found in parallel by fixed chunks (the pairs are sorted below).
+    constexpr std::uint32_t chunk = 1024;
+    const std::uint32_t n_chunks = (end - begin + chunk - 1) / chunk;
+    found_.resize(std::max<std::size_t>(found_.size(), n_chunks));
+    tbb::parallel_for(std::uint32_t{0}, n_chunks, [&](std::uint32_t c) {
+      std::vector<std::pair<std::uint32_t, std::uint32_t>>& out = found_[c];
+      out.clear();
+      for (std::uint32_t j = begin + c * chunk; j < std::min(end, begin + (c + 1) * chunk); ++j) {
+        const Vec3& pj = samples[j].position;
+        grid_.for_each_in_box(pj, alpha, [&](std::uint32_t i) {
+          if (i < j && squared_distance(samples[i].position, pj) < alpha2) out.emplace_back(i, j);
+        });
+      }
+    });
+    for (std::uint32_t c = 0; c < n_chunks; ++c) pairs_.insert(pairs_.end(), found_[c].begin(), found_[c].end());
     std::sort(pairs_.begin(), pairs_.end());
     return pairs_;
   }
@@ -1018,6 +1050,7 @@ class ClosePairs {
  private:
   PointGrid grid_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_;
+  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> found_;
 };
 
 }  // namespace
@@ -1045,34 +1078,41 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
 
   // The sampler numbers the faces along a space-filling curve (face order[i] is its face i),
   // so that the floods and the per-face lists of nearby faces share the cache; the samples
-  // get the mesh's face numbers back at the end.
-  const std::vector<std::uint32_t> order = spatial_face_order(mesh);
+  // get the mesh's face numbers back at the end. That numbering, the face geometry and the
+  // adjacency are made while the local feature size is estimated (it needs none of them).
+  std::vector<std::uint32_t> order;
   std::vector<FaceGeometry> geometry(mesh.n_faces());
+  std::shared_ptr<const FaceAdjacency> adjacency;
   double area = 0.0;
-  for (Face f : mesh.faces()) {
-    const auto v = mesh.vertices(f);
-    const Vec3 a = mesh.position(v[0]);
-    area += 0.5 * norm(cross(mesh.position(v[1]) - a, mesh.position(v[2]) - a));
-  }
-  for (std::uint32_t i = 0; i < mesh.n_faces(); ++i) {
-    const auto v = mesh.vertices(Face(order[i]));
-    FaceGeometry& g = geometry[i];
-    g.a = mesh.position(v[0]);
-    g.ab = mesh.position(v[1]) - g.a;
-    g.ac = mesh.position(v[2]) - g.a;
-    g.area = 0.5 * norm(cross(g.ab, g.ac));
-  }
-
   double finest = options.finest_radius;
-  if (finest <= 0.0) {
-    const auto t0 = Clock::now();
-    report_progress(options.progress, "local feature size", 0.0);
-    const LfsEstimate lfs = estimate_local_feature_size(mesh);
-    result.lfs_min = lfs.min;
-    result.lfs_median = lfs.median;
-    result.seconds_lfs = seconds_since(t0);
-    finest = lfs.min;
-  }
+  tbb::parallel_invoke(
+      [&] {
+        order = spatial_face_order(mesh);
+        for (Face f : mesh.faces()) {
+          const auto v = mesh.vertices(f);
+          const Vec3 a = mesh.position(v[0]);
+          area += 0.5 * norm(cross(mesh.position(v[1]) - a, mesh.position(v[2]) - a));
+        }
+        for (std::uint32_t i = 0; i < mesh.n_faces(); ++i) {
+          const auto v = mesh.vertices(Face(order[i]));
+          FaceGeometry& g = geometry[i];
+          g.a = mesh.position(v[0]);
+          g.ab = mesh.position(v[1]) - g.a;
+          g.ac = mesh.position(v[2]) - g.a;
+          g.area = 0.5 * norm(cross(g.ab, g.ac));
+        }
+        adjacency = std::make_shared<const FaceAdjacency>(mesh, order);
+      },
+      [&] {
+        if (finest > 0.0) return;
+        const auto t0 = Clock::now();
+        report_progress(options.progress, "local feature size", 0.0);
+        const LfsEstimate lfs = estimate_local_feature_size(mesh);
+        result.lfs_min = lfs.min;
+        result.lfs_median = lfs.median;
+        result.seconds_lfs = seconds_since(t0);
+        finest = lfs.min;
+      });
   if (!(finest > 0.0) || !std::isfinite(finest)) {
     std::ostringstream msg;
     msg << "the finest radius is " << finest << "; give a positive --finest-radius";
@@ -1109,7 +1149,6 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
   {
     const auto t0 = Clock::now();
     double grading = 0.0;
-    const auto adjacency = std::make_shared<const FaceAdjacency>(mesh, order);
     LevelSampler sampler(mesh, samples, samples_in_face, geometry, adjacency, order, options);
     ClosePairs close_pairs;
     const auto radius_of = [&](std::uint32_t w) {
@@ -1146,7 +1185,7 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
       const auto end = static_cast<std::uint32_t>(samples.size());
       const std::vector<std::uint32_t> graded_level =
           w > 1 && limit <= flood_limit
-              ? grade_level_from_lists(samples, samples_in_face, sampler.disks(), sampler.touched(), begin, end,
+              ? grade_level_from_lists(samples, sampler.positions(), samples_in_face, sampler.disks(), sampler.touched(), begin, end,
                                        limit, info.ungraded)
               : grade_level(mesh, adjacency, samples, samples_in_face, begin, end, limit, w == 1, info.ungraded);
       const double beta = w == 1 ? std::numeric_limits<double>::infinity() : limit;
