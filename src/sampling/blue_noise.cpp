@@ -9,7 +9,9 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <unordered_map>
+#include <vector>
+
+#include <tbb/parallel_for.h>
 
 namespace hpdsmt {
 
@@ -23,19 +25,41 @@ BlueNoiseStats blue_noise_stats(const std::vector<Vec3>& points, double radius, 
   if (points.size() < 2 || !(radius > 0.0)) return s;
   const double reach = 4.0 * radius;
   const PointGrid grid(points, reach);
+  // Per point in parallel, by fixed chunks: the nearest-neighbour distance (kept per point,
+  // summed in order below) and the chunk's pair counts (whole numbers: any order sums them
+  // exactly). The nearest distance is the square root of the least squared one (the root
+  // is monotonic), so only pairs closer than 4 r take a root.
+  const auto n_points = static_cast<std::uint32_t>(points.size());
+  constexpr std::uint32_t chunk = 2048;
+  const std::uint32_t n_chunks = (n_points + chunk - 1) / chunk;
+  std::vector<double> nearest(n_points);
+  std::vector<std::vector<double>> chunk_pairs(n_chunks, std::vector<double>(rdf_bins, 0.0));
+  std::vector<std::size_t> chunk_closer(n_chunks, 0);
+  const double reach2 = reach * reach * (1.0 + 1e-9);
+  tbb::parallel_for(std::uint32_t{0}, n_chunks, [&](std::uint32_t c) {
+    std::vector<double>& pairs = chunk_pairs[c];
+    for (std::uint32_t i = c * chunk; i < std::min(n_points, (c + 1) * chunk); ++i) {
+      double nn2 = std::numeric_limits<double>::infinity();
+      grid.for_each_near(points[i], [&](std::uint32_t j) {
+        if (j == i) return;
+        const double d2 = squared_distance(points[i], points[j]);
+        nn2 = std::min(nn2, d2);
+        if (!(d2 < reach2)) return;
+        const double d = std::sqrt(d2) / radius;
+        if (d < 4.0) pairs[static_cast<std::size_t>(d / s.bin_width)] += 1.0;
+        if (d < 1.0 && j > i) ++chunk_closer[c];
+      });
+      nearest[i] = std::isfinite(nn2) ? std::sqrt(nn2) / radius : 4.0;  // 4: isolated within 4 r
+    }
+  });
   std::vector<double> pair_counts(rdf_bins, 0.0);
+  for (std::uint32_t c = 0; c < n_chunks; ++c) {
+    for (std::size_t b = 0; b < rdf_bins; ++b) pair_counts[b] += chunk_pairs[c][b];
+    s.pairs_closer_than_r += chunk_closer[c];
+  }
   double nn_sum = 0.0;
   s.min_nn = std::numeric_limits<double>::infinity();
-  for (std::uint32_t i = 0; i < points.size(); ++i) {
-    double nn = std::numeric_limits<double>::infinity();
-    grid.for_each_near(points[i], [&](std::uint32_t j) {
-      if (j == i) return;
-      const double d = distance(points[i], points[j]) / radius;
-      nn = std::min(nn, d);
-      if (d < 4.0) pair_counts[static_cast<std::size_t>(d / s.bin_width)] += 1.0;
-      if (d < 1.0 && j > i) ++s.pairs_closer_than_r;
-    });
-    if (!std::isfinite(nn)) nn = 4.0;  // isolated within 4 r
+  for (const double nn : nearest) {
     s.min_nn = std::min(s.min_nn, nn);
     nn_sum += nn;
     ++s.nn_histogram[std::min(nn_bins - 1, static_cast<std::size_t>(nn / s.bin_width))];
