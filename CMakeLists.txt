@@ -30,6 +30,9 @@ find_package(TBB REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
+# CGAL's TBB support (its parallel 3D Delaunay insertion), for every target, so that all
+# translation units see the same CGAL.
+add_compile_definitions(CGAL_LINKED_WITH_TBB)
 
 add_library(hpdsmt_warnings INTERFACE)
 target_compile_options(hpdsmt_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
@@ -53,7 +56,7 @@ target_include_directories(hpdsmt PUBLIC
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(hpdsmt
   PUBLIC Threads::Threads
-  PRIVATE CGAL::CGAL Eigen3::Eigen TBB::tbb nlohmann_json::nlohmann_json
+  PRIVATE CGAL::CGAL Eigen3::Eigen TBB::tbb TBB::tbbmalloc nlohmann_json::nlohmann_json
           hpdsmt_warnings hpdsmt_sanitize)
 target_link_libraries(hpdsmt INTERFACE hpdsmt_sanitize)
 target_compile_definitions(hpdsmt PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK)

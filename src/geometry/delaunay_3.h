@@ -20,6 +20,8 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <utility>
+#include <vector>
 
 #include "hpdsmt/mesh/vec3.h"
 
@@ -34,8 +36,23 @@ using ToExact = CGAL::Cartesian_converter<Kernel, ExactKernel>;
 using VertexBase = CGAL::Triangulation_vertex_base_with_info_3<std::uint32_t, Kernel>;
 using CellBase = CGAL::Triangulation_cell_base_with_info_3<std::uint32_t, Kernel,
                                                             CGAL::Delaunay_triangulation_cell_base_3<Kernel>>;
-using Tds = CGAL::Triangulation_data_structure_3<VertexBase, CellBase>;
+// Points go in in parallel (insert_sites). The triangulation does not depend on the
+// insertion order: CGAL breaks cospherical ties by a symbolic perturbation of the points
+// (Devillers and Teillaud), so the cells are the same, only their storage order varies;
+// every user reads them in an order-free way or sorts what it gathers.
+using Tds = CGAL::Triangulation_data_structure_3<VertexBase, CellBase, CGAL::Parallel_tag>;
 using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
+
+// Inserts the (point, index) sites into an empty triangulation, in parallel.
+inline void insert_sites(Delaunay& dt, const std::vector<std::pair<Point, std::uint32_t>>& sites) {
+  if (sites.empty()) return;
+  CGAL::Bbox_3 box = sites.front().first.bbox();
+  for (const auto& site : sites) box += site.first.bbox();
+  Delaunay::Lock_data_structure locks(box, 50);
+  dt.set_lock_data_structure(&locks);
+  dt.insert(sites.begin(), sites.end());  // spatially sorted with a fixed seed
+  dt.set_lock_data_structure(nullptr);
+}
 
 inline bool lex_less(const Vec3& a, const Vec3& b) {
   if (a.x != b.x) return a.x < b.x;

@@ -105,7 +105,7 @@ RestrictedDelaunayResult restricted_delaunay(const TriangleMesh& surface, const 
           std::vector<std::pair<Point, std::uint32_t>> sites;
           sites.reserve(sites_index.size());
           for (const std::uint32_t i : sites_index) sites.emplace_back(to_point(points[i]), i);
-          dt.insert(sites.begin(), sites.end());  // spatially sorted with a fixed seed
+          insert_sites(dt, sites);
         }
       });
 

@@ -9,7 +9,6 @@
 #include <numeric>
 #include <string>
 #include <utility>
-#include <cstdio>
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -154,9 +153,7 @@ LfsEstimate estimate_local_feature_size(const TriangleMesh& mesh, const LfsOptio
     for (std::uint32_t g = 0; g < groups.size(); ++g) {
       sites.emplace_back(to_point(points[groups.order[groups.begin[g]]]), g);
     }
-    auto t0_=std::chrono::steady_clock::now();
-    dt.insert(sites.begin(), sites.end());  // spatially sorted with a fixed seed
-
+    insert_sites(dt, sites);
   }
 
   if (dt.dimension() < 3) {
