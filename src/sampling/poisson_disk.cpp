@@ -182,6 +182,7 @@ class LevelSampler {
     std::vector<Refined>& refined = buffers_.refined;
     std::vector<Dart>& darts = buffers_.darts;
     std::vector<std::uint32_t>& batch = buffers_.batch;
+    std::vector<std::uint32_t>& dependent = buffers_.dependent;
     std::vector<Vec3>& batch_points = buffers_.batch_points;
     // Darts per flood batch: about 16k faces of speculative flooding, and at least one
     // per thread (a flood wasted on a dart that an earlier one of the batch rejects then
@@ -279,29 +280,43 @@ class LevelSampler {
       const auto round_first = static_cast<std::uint32_t>(samples_.size());
       for (std::size_t k = 0; k < darts.size();) {
         batch.clear();
+        dependent.clear();
         const auto batch_first = static_cast<std::uint32_t>(samples_.size());
         std::size_t j = k;
         batch_points.clear();
-        for (; j < darts.size() && batch.size() < flood_batch; ++j) {
+        for (; j < darts.size() && batch.size() < flood_batch && dependent.size() < flood_batch; ++j) {
           if (!darts[j].rejected && !in_some_ball(darts[j].where, round_first)) {
-            // A dart closer than r to an earlier one of the batch would be rejected if that
-            // one is taken: it starts the next batch instead of flooding for nothing.
+            // A dart closer than r to an earlier candidate of the batch depends on whether
+            // that one is taken (it is then nearly always in its ball): it is tried in its
+            // turn, flooding only if it is still free. The others are no closer than r to any
+            // earlier candidate, so none of those changes their tests: they flood ahead.
             const SurfacePoint& w = darts[j].where;
             const Vec3 q = point(w.face, w.u, w.v);
             if (std::any_of(batch_points.begin(), batch_points.end(),
                             [&](const Vec3& x) { return squared_distance(x, q) < radius2_; })) {
-              break;
+              dependent.push_back(static_cast<std::uint32_t>(j));
+            } else {
+              batch.push_back(static_cast<std::uint32_t>(j));
             }
-            batch.push_back(static_cast<std::uint32_t>(j));
             batch_points.push_back(q);
           }
         }
         flood_batch_of(darts, batch);
-        for (std::size_t b = 0; k < j; ++k) {
+        for (std::size_t b = 0, e = 0; k < j; ++k) {
           ++info.darts;
           if (b < batch.size() && batch[b] == k) {
             if (!try_insert(darts[k].where, floods_[b], held_[b] != 0, batch_first, level, info)) ++info.rejected_darts;
             ++b;
+          } else if (e < dependent.size() && dependent[e] == k) {
+            ++e;
+            const SurfacePoint& w = darts[k].where;
+            if (in_some_ball(w, batch_first)) {
+              ++info.rejected_darts;
+              continue;
+            }
+            const Vec3 q = point(w.face, w.u, w.v);
+            const auto& reach = queries_.local().entry_radii(q, w.face, flood_limit_);
+            if (!try_insert(w, reach, holds_sample(q, reach), batch_first, level, info)) ++info.rejected_darts;
           } else {
             ++info.rejected_darts;
           }
@@ -797,8 +812,8 @@ class LevelSampler {
     return false;
   }
 
-  // `held`: holds_sample(q, reach) over the samples before `since`. The samples since then
-  // (a batch's) are no closer than r to q, so they change neither test.
+  // `held`: holds_sample(q, reach) over the samples before `since`; a batch's darts that
+  // flood ahead are no closer than r to the samples since then, which change neither test.
   bool try_insert(const SurfacePoint& where, std::span<const std::pair<std::uint32_t, double>> reach, bool held,
                   std::uint32_t since, std::uint32_t level, SamplingLevel& info) {
     const Vec3 q = point(where.face, where.u, where.v);
@@ -837,7 +852,8 @@ class LevelSampler {
     std::vector<Fragment> next;
     std::vector<Refined> refined;
     std::vector<Dart> darts;
-    std::vector<std::uint32_t> batch;
+    std::vector<std::uint32_t> batch;      // the darts of a batch that flood ahead
+    std::vector<std::uint32_t> dependent;  // the others, tried in their turn
     std::vector<Vec3> batch_points;
   };
 
