@@ -16,6 +16,7 @@
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 #pragma GCC diagnostic pop
+#include <tbb/scalable_allocator.h>
 
 #include <array>
 #include <cmath>
@@ -42,6 +43,20 @@ using CellBase = CGAL::Triangulation_cell_base_with_info_3<std::uint32_t, Kernel
 // every user reads them in an order-free way or sorts what it gathers.
 using Tds = CGAL::Triangulation_data_structure_3<VertexBase, CellBase, CGAL::Parallel_tag>;
 using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
+
+// A triangulation that, once destroyed, hands its memory back to the system: CGAL's
+// concurrent containers allocate through TBB's scalable allocator, whose pools would keep
+// it for no one else (the later phases allocate with malloc), raising the peak by its size.
+struct ScopedDelaunay {
+  Delaunay dt;
+  ScopedDelaunay() = default;
+  ScopedDelaunay(const ScopedDelaunay&) = delete;
+  ScopedDelaunay& operator=(const ScopedDelaunay&) = delete;
+  ~ScopedDelaunay() {
+    dt.clear();
+    scalable_allocation_command(TBBMALLOC_CLEAN_ALL_BUFFERS, nullptr);
+  }
+};
 
 // Inserts the (point, index) sites into an empty triangulation, in parallel.
 inline void insert_sites(Delaunay& dt, const std::vector<std::pair<Point, std::uint32_t>>& sites) {

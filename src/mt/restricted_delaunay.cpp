@@ -86,7 +86,8 @@ RestrictedDelaunayResult restricted_delaunay(const TriangleMesh& surface, const 
   // are built on another core while CGAL inserts the points (serially).
   SurfaceTriangles triangles;  // in face order, so a primitive's offset is its Face index
   AabbTree tree;
-  Delaunay dt;
+  ScopedDelaunay scoped;  // frees its memory at the end, see delaunay_3.h
+  Delaunay& dt = scoped.dt;
   tbb::parallel_invoke(
       [&] {
         result.surface_euler_characteristic = analyze_topology(surface.to_soup()).euler_characteristic;

@@ -146,7 +146,8 @@ LfsEstimate estimate_local_feature_size(const TriangleMesh& mesh, const LfsOptio
   LfsEstimate result;
   const CoincidentGroups groups = group_coincident(points);
 
-  Delaunay dt;
+  ScopedDelaunay scoped;  // frees its memory at the end, see delaunay_3.h
+  Delaunay& dt = scoped.dt;
   if (groups.size() >= 4) {
     std::vector<std::pair<Point, std::uint32_t>> sites;
     sites.reserve(groups.size());
