@@ -3,6 +3,7 @@
 #include "hpdsmt/mt/restricted_delaunay.h"
 
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
@@ -159,6 +160,31 @@ TEST(RestrictedDelaunay, IsDeterministic) {
   std::sort(renumbered.begin(), renumbered.end());
   std::sort(expected.begin(), expected.end());
   EXPECT_EQ(renumbered, expected);
+}
+
+// CGAL inserts the points in parallel. The grid points of a box are cospherical by the
+// thousand (every cube of the grid), the case where an insertion order could show; the
+// triangles and every count must still be the same with 1, 2 or 4 threads and from run to run.
+TEST(RestrictedDelaunay, SameResultWithAnyThreadCount) {
+  const TriangleMesh mesh = TriangleMesh::from_soup(box({4.0, 3.0, 2.0}, 0.25));
+  const std::vector<Vec3>& points = mesh.positions();
+  ASSERT_GT(points.size(), 500u);  // CGAL inserts the first 100 points alone, the rest in parallel
+  const auto run = [&](int threads) {
+    tbb::task_arena arena(threads);
+    return arena.execute([&] { return restricted_delaunay(mesh, points); });
+  };
+  const RestrictedDelaunayResult reference = run(1);
+  EXPECT_GT(reference.degenerate_dual_edges, 0u) << "the grid should give cospherical cells";
+  EXPECT_FALSE(reference.triangulation.triangles.empty());
+  for (const int threads : {2, 4, 2, 4}) {
+    const RestrictedDelaunayResult r = run(threads);
+    EXPECT_EQ(r.triangulation.triangles, reference.triangulation.triangles) << threads << " threads";
+    EXPECT_EQ(r.dual_edges_tested, reference.dual_edges_tested);
+    EXPECT_EQ(r.restricted_triangles, reference.restricted_triangles);
+    EXPECT_EQ(r.degenerate_dual_edges, reference.degenerate_dual_edges);
+    EXPECT_EQ(r.reoriented_triangles, reference.reoriented_triangles);
+    EXPECT_EQ(r.topology.euler_characteristic, reference.topology.euler_characteristic);
+  }
 }
 
 TEST(RestrictedDelaunay, DuplicatesAndDegenerateInputs) {

@@ -2,6 +2,7 @@
 #include "hpdsmt/sampling/local_feature_size.h"
 
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
@@ -153,6 +154,24 @@ TEST(LocalFeatureSize, Deterministic) {
   EXPECT_EQ(a.median, b.median);
   EXPECT_EQ(a.argmin_vertex, b.argmin_vertex);
   EXPECT_EQ(a.hull_vertices, b.hull_vertices);
+}
+
+// The Delaunay insertion and the poles run in parallel; a box's grid vertices are cospherical
+// by the thousand. The estimates must be the same bit for bit with 1, 2 or 4 threads.
+TEST(LocalFeatureSize, SameEstimatesWithAnyThreadCount) {
+  const TriangleMesh mesh = TriangleMesh::from_soup(box({4.0, 3.0, 2.0}, 0.25));
+  ASSERT_GT(mesh.n_vertices(), 500u);
+  const auto run = [&](int threads) {
+    tbb::task_arena arena(threads);
+    return arena.execute([&] { return estimate_local_feature_size(mesh); });
+  };
+  const LfsEstimate reference = run(1);
+  for (const int threads : {2, 4, 2, 4}) {
+    const LfsEstimate e = run(threads);
+    EXPECT_EQ(e.per_vertex, reference.per_vertex) << threads << " threads";
+    EXPECT_EQ(e.hull_vertices, reference.hull_vertices);
+    EXPECT_EQ(e.argmin_vertex, reference.argmin_vertex);
+  }
 }
 
 // Renumbering the vertices permutes the estimates and changes nothing else, bit for bit.
