@@ -16,8 +16,11 @@
 #include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 #pragma GCC diagnostic pop
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/scalable_allocator.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -105,6 +108,46 @@ inline Vec3 circumcenter(const std::array<Vec3, 4>& q, const ToExact& to_exact) 
   const ExactKernel::Point_3 e = CGAL::circumcenter(to_exact(to_point(q[0])), to_exact(to_point(q[1])),
                                                     to_exact(to_point(q[2])), to_exact(to_point(q[3])));
   return {CGAL::to_double(e.x()), CGAL::to_double(e.y()), CGAL::to_double(e.z())};
+}
+
+// The cells of `dt` in storage order, and per cell its circumcenter (the Voronoi vertex;
+// unset for an infinite cell) and whether it is infinite. Each circumcenter is computed from
+// the corners in lexicographic order, so it does not depend on the cell's vertex order: in
+// parallel, except the flat cells, whose exact construction runs after, in one thread.
+struct CellCenters {
+  std::vector<Delaunay::Cell_handle> cells;
+  std::vector<Vec3> centers;
+  std::vector<char> infinite;
+};
+
+inline CellCenters cell_centers(const Delaunay& dt) {
+  CellCenters out;
+  out.cells.reserve(dt.number_of_cells());
+  for (const Delaunay::Cell_handle c : dt.all_cell_handles()) out.cells.push_back(c);
+  const std::size_t n = out.cells.size();
+  out.centers.resize(n);
+  out.infinite.assign(n, 0);
+  std::vector<char> flat(n, 0);
+  const auto corners = [&](std::size_t i) {
+    std::array<Vec3, 4> q;
+    for (int k = 0; k < 4; ++k) q[static_cast<std::size_t>(k)] = to_vec3(out.cells[i]->vertex(k)->point());
+    std::sort(q.begin(), q.end(), lex_less);
+    return q;
+  };
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t i = range.begin(); i < range.end(); ++i) {
+      if (dt.is_infinite(out.cells[i])) {
+        out.infinite[i] = 1;
+      } else if (!inexact_circumcenter(corners(i), out.centers[i])) {
+        flat[i] = 1;
+      }
+    }
+  });
+  const ToExact to_exact;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (flat[i] != 0) out.centers[i] = circumcenter(corners(i), to_exact);
+  }
+  return out;
 }
 
 }  // namespace hpdsmt::delaunay_detail

@@ -111,20 +111,12 @@ RestrictedDelaunayResult restricted_delaunay(const TriangleMesh& surface, const 
       });
 
   if (dt.dimension() == 3) {
-    // Voronoi vertices: one circumcenter per finite cell.
-    const ToExact to_exact;
-    std::vector<Vec3> centers;
-    centers.reserve(dt.number_of_finite_cells());
-    for (const Delaunay::Cell_handle c : dt.all_cell_handles()) {
-      if (dt.is_infinite(c)) {
-        c->info() = no_index;
-        continue;
-      }
-      std::array<Vec3, 4> q;
-      for (int k = 0; k < 4; ++k) q[static_cast<std::size_t>(k)] = to_vec3(c->vertex(k)->point());
-      std::sort(q.begin(), q.end(), lex_less);
-      c->info() = static_cast<std::uint32_t>(centers.size());
-      centers.push_back(circumcenter(q, to_exact));
+    // Voronoi vertices: one circumcenter per finite cell (cell_centers, delaunay_3.h); a
+    // cell's info is its index there.
+    const CellCenters cc = cell_centers(dt);
+    const std::vector<Vec3>& centers = cc.centers;
+    for (std::size_t i = 0; i < cc.cells.size(); ++i) {
+      cc.cells[i]->info() = cc.infinite[i] != 0 ? no_index : static_cast<std::uint32_t>(i);
     }
 
     // The dual edges are tested in parallel (the tree and the triangulation are only read),

@@ -162,11 +162,13 @@ LfsEstimate estimate_local_feature_size(const TriangleMesh& mesh, const LfsOptio
     result.per_vertex.assign(n, diagonal);
     result.hull_vertices = n;
   } else {
-    // The cells, numbered; each vertex group's incident cells in flat arrays (one pass over
-    // the cells: CGAL's incident_cells marks cells as it goes, so it cannot run in threads).
-    std::vector<Delaunay::Cell_handle> all_cells;
-    all_cells.reserve(dt.number_of_cells());
-    for (const Delaunay::Cell_handle c : dt.all_cell_handles()) all_cells.push_back(c);
+    // The cells, numbered, with their circumcenters, the Voronoi vertices (cell_centers,
+    // delaunay_3.h); each vertex group's incident cells in flat arrays (one pass over the
+    // cells: CGAL's incident_cells marks cells as it goes, so it cannot run in threads).
+    const CellCenters voronoi_vertices = cell_centers(dt);
+    const std::vector<Delaunay::Cell_handle>& all_cells = voronoi_vertices.cells;
+    const std::vector<Vec3>& centers = voronoi_vertices.centers;
+    const std::vector<char>& infinite = voronoi_vertices.infinite;
     const auto n_cells = static_cast<std::uint32_t>(all_cells.size());
     std::vector<std::uint32_t> first(groups.size() + 1, 0);
     for (const Delaunay::Cell_handle& c : all_cells) {
@@ -184,35 +186,6 @@ LfsEstimate estimate_local_feature_size(const TriangleMesh& mesh, const LfsOptio
           if (!dt.is_infinite(v)) incident[fill[v->info()]++] = i;
         }
       }
-    }
-
-    // Voronoi vertices: one circumcenter per finite cell, computed from the corners in
-    // lexicographic order so that it does not depend on the cell's vertex order; in
-    // parallel, except the flat cells, whose exact construction runs after, in one thread.
-    const ToExact to_exact;
-    std::vector<Vec3> centers(n_cells);
-    std::vector<char> infinite(n_cells, 0);
-    std::vector<char> flat(n_cells, 0);
-    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, n_cells, 4096),
-                      [&](const tbb::blocked_range<std::uint32_t>& range) {
-                        for (std::uint32_t i = range.begin(); i < range.end(); ++i) {
-                          const Delaunay::Cell_handle c = all_cells[i];
-                          if (dt.is_infinite(c)) {
-                            infinite[i] = 1;
-                            continue;
-                          }
-                          std::array<Vec3, 4> q;
-                          for (int k = 0; k < 4; ++k) q[static_cast<std::size_t>(k)] = to_vec3(c->vertex(k)->point());
-                          std::sort(q.begin(), q.end(), lex_less);
-                          if (!inexact_circumcenter(q, centers[i])) flat[i] = 1;
-                        }
-                      });
-    for (std::uint32_t i = 0; i < n_cells; ++i) {
-      if (flat[i] == 0) continue;
-      std::array<Vec3, 4> q;
-      for (int k = 0; k < 4; ++k) q[static_cast<std::size_t>(k)] = to_vec3(all_cells[i]->vertex(k)->point());
-      std::sort(q.begin(), q.end(), lex_less);
-      centers[i] = circumcenter(q, to_exact);
     }
 
     std::vector<double> group_lfs(groups.size(), diagonal);
