@@ -83,7 +83,7 @@ RestrictedDelaunayResult restricted_delaunay(const TriangleMesh& surface, const 
   result.triangulation.points = points;
 
   // The surface's Euler characteristic and its AABB tree do not depend on the points: they
-  // are built on another core while CGAL inserts the points (serially).
+  // are built beside CGAL's insertion of the points (itself parallel, see insert_sites).
   SurfaceTriangles triangles;  // in face order, so a primitive's offset is its Face index
   AabbTree tree;
   ScopedDelaunay scoped;  // frees its memory at the end, see delaunay_3.h

@@ -196,72 +196,73 @@ LfsEstimate estimate_local_feature_size(const TriangleMesh& mesh, const LfsOptio
       std::vector<Vec3> terms;
     };
     tbb::enumerable_thread_specific<Scratch> scratch;
-    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, groups.size(), 1024),
-                      [&](const tbb::blocked_range<std::uint32_t>& range) {
-      Scratch& local = scratch.local();
-      std::vector<Delaunay::Cell_handle>& cells = local.hull_cells;
-      std::vector<Vec3>& voronoi = local.voronoi;
-      std::vector<Vec3>& terms = local.terms;
-      for (std::uint32_t g = range.begin(); g < range.end(); ++g) {
-      const Vec3 p = points[groups.order[groups.begin[g]]];
-      cells.clear();
-      voronoi.clear();
-      bool on_hull = false;
-      for (std::uint32_t k = first[g]; k < first[g + 1]; ++k) {
-        const std::uint32_t c = incident[k];
-        if (infinite[c] != 0) {
-          on_hull = true;
-          cells.push_back(all_cells[c]);
-        } else if (const Vec3& cc = centers[c]; is_finite(cc)) {
-          voronoi.push_back(cc);  // guard only: flat cells are constructed exactly, see circumcenter
-        }
-      }
+    tbb::parallel_for(
+        tbb::blocked_range<std::uint32_t>(0, groups.size(), 1024),
+        [&](const tbb::blocked_range<std::uint32_t>& range) {
+          Scratch& local = scratch.local();
+          std::vector<Delaunay::Cell_handle>& cells = local.hull_cells;
+          std::vector<Vec3>& voronoi = local.voronoi;
+          std::vector<Vec3>& terms = local.terms;
+          for (std::uint32_t g = range.begin(); g < range.end(); ++g) {
+            const Vec3 p = points[groups.order[groups.begin[g]]];
+            cells.clear();
+            voronoi.clear();
+            bool on_hull = false;
+            for (std::uint32_t k = first[g]; k < first[g + 1]; ++k) {
+              const std::uint32_t c = incident[k];
+              if (infinite[c] != 0) {
+                on_hull = true;
+                cells.push_back(all_cells[c]);
+              } else if (const Vec3& cc = centers[c]; is_finite(cc)) {
+                voronoi.push_back(cc);  // guard only: flat cells are constructed exactly, see circumcenter
+              }
+            }
 
-      // Farthest Voronoi vertex; ties broken by position so the choice is order-free.
-      double far2 = -1.0;
-      Vec3 far;
-      for (const Vec3& c : voronoi) {
-        const double d2 = squared_distance(c, p);
-        if (d2 > far2 || (d2 == far2 && lex_less(c, far))) {
-          far2 = d2;
-          far = c;
-        }
-      }
+            // Farthest Voronoi vertex; ties broken by position so the choice is order-free.
+            double far2 = -1.0;
+            Vec3 far;
+            for (const Vec3& c : voronoi) {
+              const double d2 = squared_distance(c, p);
+              if (d2 > far2 || (d2 == far2 && lex_less(c, far))) {
+                far2 = d2;
+                far = c;
+              }
+            }
 
-      // Direction of the first pole, and its distance (infinite on the hull).
-      Vec3 direction;
-      double plus = infinity;
-      if (on_hull) {
-        const Vec3 outward = hull_normal(dt, cells, terms);
-        direction = outward;
-        if (options.use_face_normals_for_hull) {
-          const Vec3 face_based = mesh_normal(mesh, groups, g, terms);
-          if (dot(face_based, outward) > 0.0) direction = face_based;
-        }
-      } else if (far2 >= 0.0) {
-        direction = far - p;
-        plus = std::sqrt(far2);
-      }
+            // Direction of the first pole, and its distance (infinite on the hull).
+            Vec3 direction;
+            double plus = infinity;
+            if (on_hull) {
+              const Vec3 outward = hull_normal(dt, cells, terms);
+              direction = outward;
+              if (options.use_face_normals_for_hull) {
+                const Vec3 face_based = mesh_normal(mesh, groups, g, terms);
+                if (dot(face_based, outward) > 0.0) direction = face_based;
+              }
+            } else if (far2 >= 0.0) {
+              direction = far - p;
+              plus = std::sqrt(far2);
+            }
 
-      // Second pole: farthest Voronoi vertex on the other side of p.
-      double minus2 = -1.0;
-      for (const Vec3& c : voronoi) {
-        const Vec3 d = c - p;
-        if (dot(d, direction) < 0.0) minus2 = std::max(minus2, squared_norm(d));
-      }
+            // Second pole: farthest Voronoi vertex on the other side of p.
+            double minus2 = -1.0;
+            for (const Vec3& c : voronoi) {
+              const Vec3 d = c - p;
+              if (dot(d, direction) < 0.0) minus2 = std::max(minus2, squared_norm(d));
+            }
 
-      double lfs = diagonal;
-      if (minus2 >= 0.0) {
-        lfs = std::min(plus, std::sqrt(minus2));
-      } else if (far2 >= 0.0) {
-        // No second pole: off the hull that is |p+ - v|; on the hull, where p+ is at
-        // infinity, the farthest finite Voronoi vertex stands in (always finite).
-        lfs = std::sqrt(far2);
-      }
-      group_lfs[g] = std::min(lfs, diagonal);
-      group_on_hull[g] = on_hull ? 1 : 0;
-      }
-    });
+            double lfs = diagonal;
+            if (minus2 >= 0.0) {
+              lfs = std::min(plus, std::sqrt(minus2));
+            } else if (far2 >= 0.0) {
+              // No second pole: off the hull that is |p+ - v|; on the hull, where p+ is at
+              // infinity, the farthest finite Voronoi vertex stands in (always finite).
+              lfs = std::sqrt(far2);
+            }
+            group_lfs[g] = std::min(lfs, diagonal);
+            group_on_hull[g] = on_hull ? 1 : 0;
+          }
+        });
 
     result.per_vertex.assign(n, diagonal);
     for (std::uint32_t g = 0; g < groups.size(); ++g) {

@@ -39,18 +39,13 @@ class PointGrid {
     }
     lists_[lists_of_[slot]].push_back(id);
   }
+  /// f(j) for every point j in the 27 cells around p.
   template <class F>
   void for_each_near(const Vec3& p, F&& f) const {
-    const auto c = cell(p);
-    for (long dx = -1; dx <= 1; ++dx) {
-      for (long dy = -1; dy <= 1; ++dy) {
-        for (long dz = -1; dz <= 1; ++dz) {
-          const std::vector<std::uint32_t>* list = find(key({c[0] + dx, c[1] + dy, c[2] + dz}));
-          if (list == nullptr) continue;
-          for (std::uint32_t j : *list) f(j);
-        }
-      }
-    }
+    (void)any_near(p, [&f](std::uint32_t j) {
+      f(j);
+      return false;
+    });
   }
   [[nodiscard]] double cell_size() const { return h_; }
   /// f(j) for every point j in the cells meeting the cube [p - a, p + a] (a hair wider,
@@ -139,8 +134,8 @@ class PointGrid {
     }
   }
   double h_;
-  std::vector<std::uint64_t> keys_;       // per slot, a cell key or kEmpty
-  std::vector<std::uint32_t> lists_of_;   // per used slot, its cell's index in lists_
+  std::vector<std::uint64_t> keys_;      // per slot, a cell key or kEmpty
+  std::vector<std::uint32_t> lists_of_;  // per used slot, its cell's index in lists_
   std::vector<std::vector<std::uint32_t>> lists_;
   std::size_t mask_ = 0;
   int shift_ = 64;

@@ -112,10 +112,7 @@ class LevelSampler {
   [[nodiscard]] const std::vector<std::vector<Ball>>& disks() const { return disks_; }
   /// The faces whose list holds a sample of the last level run, in increasing order (the
   /// sampler's numbering follows a space-filling curve: neighbouring faces' data are near).
-  [[nodiscard]] const std::vector<std::uint32_t>& touched() {
-    tbb::parallel_sort(touched_.begin(), touched_.end());
-    return touched_;
-  }
+  [[nodiscard]] const std::vector<std::uint32_t>& touched() const { return touched_; }
   /// The samples' positions, contiguous.
   [[nodiscard]] const std::vector<Vec3>& positions() const { return pos_; }
 
@@ -305,7 +302,9 @@ class LevelSampler {
         for (std::size_t b = 0, e = 0; k < j; ++k) {
           ++info.darts;
           if (b < batch.size() && batch[b] == k) {
-            if (!try_insert(darts[k].where, floods_[b], held_[b] != 0, batch_first, level, info)) ++info.rejected_darts;
+            if (!try_insert(darts[k].where, floods_[b], held_[b] != 0, batch_first, level, info)) {
+              ++info.rejected_darts;
+            }
             ++b;
           } else if (e < dependent.size() && dependent[e] == k) {
             ++e;
@@ -316,7 +315,9 @@ class LevelSampler {
             }
             const Vec3 q = point(w.face, w.u, w.v);
             const auto& reach = queries_.local().entry_radii(q, w.face, flood_limit_);
-            if (!try_insert(w, reach, holds_sample(q, reach), batch_first, level, info)) ++info.rejected_darts;
+            if (!try_insert(w, reach, holds_sample(q, reach), batch_first, level, info)) {
+              ++info.rejected_darts;
+            }
           } else {
             ++info.rejected_darts;
           }
@@ -355,6 +356,7 @@ class LevelSampler {
       report_progress(options_.progress, "sampling",
                       (static_cast<double>(level - 1) + 0.5) / static_cast<double>(n_levels));
     }
+    tbb::parallel_sort(touched_.begin(), touched_.end());
     info.covering_radius = std::max(radius, blocked_cover_);
     info.total = samples_.size();
     info.added = samples_.size() - before;
@@ -814,8 +816,8 @@ class LevelSampler {
 
   // `held`: holds_sample(q, reach) over the samples before `since`; a batch's darts that
   // flood ahead are no closer than r to the samples since then, which change neither test.
-  bool try_insert(const SurfacePoint& where, std::span<const std::pair<std::uint32_t, double>> reach, bool held,
-                  std::uint32_t since, std::uint32_t level, SamplingLevel& info) {
+  bool try_insert(const SurfacePoint& where, std::span<const std::pair<std::uint32_t, double>> reach,
+                  bool held, std::uint32_t since, std::uint32_t level, SamplingLevel& info) {
     const Vec3 q = point(where.face, where.u, where.v);
     // q must lie in no existing sample's neighbourhood ...
     if (in_some_ball(where, since)) return false;
@@ -1201,8 +1203,8 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
       const auto end = static_cast<std::uint32_t>(samples.size());
       const std::vector<std::uint32_t> graded_level =
           w > 1 && limit <= flood_limit
-              ? grade_level_from_lists(samples, sampler.positions(), samples_in_face, sampler.disks(), sampler.touched(), begin, end,
-                                       limit, info.ungraded)
+              ? grade_level_from_lists(samples, sampler.positions(), samples_in_face, sampler.disks(),
+                                       sampler.touched(), begin, end, limit, info.ungraded)
               : grade_level(mesh, adjacency, samples, samples_in_face, begin, end, limit, w == 1, info.ungraded);
       const double beta = w == 1 ? std::numeric_limits<double>::infinity() : limit;
       for (std::uint32_t s = begin; s < end; ++s) samples[s].beta = beta;
