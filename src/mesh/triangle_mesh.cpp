@@ -290,13 +290,43 @@ bool TriangleMesh::is_flip_ok(Edge e) const {
 
 void TriangleMesh::flip(Edge e) {
   const Halfedge h0 = halfedge(e, 0);  // a -> b
+  const Halfedge o0 = halfedge(e, 1);  // b -> a
+  const Vertex a = to_vertex(o0);
+  const Vertex b = to_vertex(h0);
+  const Halfedge o1 = next(o0);  // a -> d
+  const Halfedge h1 = next(h0);  // b -> c
+  relink_flip(e);
+  if (vertex_halfedge_[a.idx] == h0) vertex_halfedge_[a.idx] = o1;
+  if (vertex_halfedge_[b.idx] == o0) vertex_halfedge_[b.idx] = h1;
+}
+
+void TriangleMesh::flip_split_edges(std::uint32_t old_vertices, std::uint32_t old_edges) {
+  // Each flip writes only the halfedges and faces of its two thirds, and no two old edges
+  // share a third; the only shared state, an old vertex's halfedge, is mended afterwards.
+  tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, old_edges, 4096),
+                    [&](const tbb::blocked_range<std::uint32_t>& r) {
+                      for (std::uint32_t i = r.begin(); i != r.end(); ++i) relink_flip(Edge(i));
+                    });
+  // flip(e) moves v's halfedge from h0 = a -> b to o1 = a -> d (for a; from o0 to h1 for b),
+  // and that is prev(h0) (prev(o0)) once e is flipped. An old vertex's halfedge is an old
+  // halfedge (split_all_faces does not change it) and no flip makes it one again, so it
+  // moves exactly once.
+  tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, old_vertices, 4096),
+                    [&](const tbb::blocked_range<std::uint32_t>& r) {
+                      for (std::uint32_t v = r.begin(); v != r.end(); ++v) {
+                        Halfedge& h = vertex_halfedge_[v];
+                        if (h.is_valid() && h.idx < 2 * old_edges) h = prev(h);
+                      }
+                    });
+}
+
+void TriangleMesh::relink_flip(Edge e) {
+  const Halfedge h0 = halfedge(e, 0);  // a -> b
   const Halfedge h1 = next(h0);        // b -> c
   const Halfedge h2 = next(h1);        // c -> a
   const Halfedge o0 = halfedge(e, 1);  // b -> a
   const Halfedge o1 = next(o0);        // a -> d
   const Halfedge o2 = next(o1);        // d -> b
-  const Vertex a = to_vertex(o0);
-  const Vertex b = to_vertex(h0);
   const Vertex c = to_vertex(h1);
   const Vertex d = to_vertex(o1);
   const Face fh = face(h0);
@@ -315,8 +345,6 @@ void TriangleMesh::flip(Edge e) {
   face_[h1.idx] = fo;
   face_halfedge_[fh.idx] = h0;
   face_halfedge_[fo.idx] = o0;
-  if (vertex_halfedge_[a.idx] == h0) vertex_halfedge_[a.idx] = o1;
-  if (vertex_halfedge_[b.idx] == o0) vertex_halfedge_[b.idx] = h1;
 }
 
 void TriangleMesh::wire_split(Face f, Face f1, Face f2, Halfedge h0, Halfedge ta, Halfedge tb, Halfedge tc,

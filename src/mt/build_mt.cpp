@@ -2,6 +2,7 @@
 #include "hpdsmt/mt/build_mt.h"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <chrono>
 #include <cmath>
@@ -105,10 +106,13 @@ std::vector<std::uint64_t> morton_codes(const std::vector<Vec3>& points) {
     return static_cast<std::uint64_t>(std::clamp((x - l) / extent, 0.0, 1.0) * 2097151.0);
   };
   std::vector<std::uint64_t> codes(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Vec3& c = points[i];
-    codes[i] = spread(q(c.x, lo.x)) | spread(q(c.y, lo.y)) << 1U | spread(q(c.z, lo.z)) << 2U;
-  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 16384),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                        const Vec3& c = points[i];
+                        codes[i] = spread(q(c.x, lo.x)) | spread(q(c.y, lo.y)) << 1U | spread(q(c.z, lo.z)) << 2U;
+                      }
+                    });
   return codes;
 }
 
@@ -117,8 +121,9 @@ std::vector<std::uint64_t> morton_codes(const std::vector<Vec3>& points) {
 std::vector<std::uint32_t> order_by(const std::vector<std::uint64_t>& codes) {
   std::vector<std::uint32_t> order(codes.size());
   for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(),
-            [&](std::uint32_t a, std::uint32_t b) { return std::tie(codes[a], a) < std::tie(codes[b], b); });
+  // A total order: any sort, the parallel one too, gives the same permutation.
+  tbb::parallel_sort(order.begin(), order.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return std::tie(codes[a], a) < std::tie(codes[b], b); });
   std::vector<std::uint32_t> new_index(codes.size());
   for (std::uint32_t i = 0; i < order.size(); ++i) new_index[order[i]] = i;
   return new_index;
@@ -347,12 +352,13 @@ class Clustering {
     std::uint32_t begin, size;
   };
 
-  // The pending seeds of a growth, least first. A binary heap for the growths of a removal;
-  // for the initial growth (every proxy at once: a front of ~10^5 seeds that a heap walks
-  // through cache misses) the seeds are binned by the leading bits of their distance, which
-  // for doubles >= 0 order like the distance, and only the lowest bin is a heap. A seed at
-  // or below that bin is smaller than every seed of a higher bin, so the pops are exactly
-  // those of one heap over all seeds.
+  // The pending seeds of a growth, least first. A binary heap for the tried removals (small
+  // clusters); for the initial growth (every proxy at once: a front of ~10^5 seeds that a
+  // heap walks through cache misses) and the removals done in place (among them the last
+  // steps, whose clusters have 10^4 vertices and more) the seeds are binned by the leading
+  // bits of their distance, which for doubles >= 0 order like the distance, and only the
+  // lowest bin is a heap. A seed at or below that bin is smaller than every seed of a higher
+  // bin, so the pops are exactly those of one heap over all seeds.
   class SeedQueue {
    public:
     explicit SeedQueue(bool binned) : binned_(binned) {}
@@ -470,22 +476,28 @@ class Clustering {
   void build_rings() {
     const std::uint32_t nv = dense_.n_vertices();
     ring_span_.resize(nv);
+    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, nv, 16384), [&](const tbb::blocked_range<std::uint32_t>& r) {
+      for (std::uint32_t v = r.begin(); v != r.end(); ++v) ring_span_[v].size = dense_.valence(Vertex(v));
+    });
     std::size_t total = 0;
-    for (std::uint32_t v = 0; v < nv; ++v) {
-      const std::uint32_t k = dense_.valence(Vertex(v));
-      ring_span_[v] = {static_cast<std::uint32_t>(total), k};
-      total += k;
+    for (RingSpan& span : ring_span_) {
+      span.begin = static_cast<std::uint32_t>(std::min<std::size_t>(total, none));
+      total += span.size;
     }
     if (total >= none) throw TopologyError("build_mt: the dense mesh is too large for 32-bit rings");
     ring_.reserve(2 * total);  // refinement appends rings (address space only until written)
     ring_.resize(total);
-    for (std::uint32_t v = 0; v < nv; ++v) {
-      std::uint32_t* out = ring_.data() + ring_span_[v].begin;
-      dense_.for_each_outgoing(Vertex(v), [&](Halfedge h) {
-        if (dense_.is_boundary(h)) throw TopologyError("build_mt: the dense mesh has a boundary");
-        *out++ = dense_.to_vertex(h).idx;
-      });
-    }
+    std::atomic<bool> boundary{false};
+    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, nv, 16384), [&](const tbb::blocked_range<std::uint32_t>& r) {
+      for (std::uint32_t v = r.begin(); v != r.end(); ++v) {
+        std::uint32_t* out = ring_.data() + ring_span_[v].begin;
+        dense_.for_each_outgoing(Vertex(v), [&](Halfedge h) {
+          if (dense_.is_boundary(h)) boundary.store(true, std::memory_order_relaxed);
+          *out++ = dense_.to_vertex(h).idx;
+        });
+      }
+    });
+    if (boundary.load()) throw TopologyError("build_mt: the dense mesh has a boundary");
   }
 
   // §6.4.1: pop the nearest (vertex, proxy) pair; an unassigned vertex joins that proxy
@@ -569,7 +581,7 @@ class Clustering {
   std::uint32_t stamp_ = 0;
   std::vector<Seed> seeds_;            // the seeds of remove(), reused
   std::uint32_t seeds_of_ = none;      // the proxy whose removal seeds_ holds (noted by star())
-  SeedQueue queue_{/*binned=*/false};  // reused by the growths of remove()
+  SeedQueue queue_{/*binned=*/true};  // reused by the growths of remove()
   std::vector<std::pair<double, std::uint32_t>> best_;  // best pending seed per unlabelled vertex
 };
 
@@ -871,20 +883,28 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   std::vector<Tri> initial;
   {
     // delaunay_triangles_near over every vertex, with each dense face read once (from its
-    // smallest vertex) rather than from all three: the same set, a third of the sort.
-    for (std::uint32_t v = 0; v < clusters.mesh().n_vertices(); ++v) {
-      const std::span<const std::uint32_t> ring = clusters.ring(v);
-      if (ring.empty()) continue;
-      const std::uint32_t lv = clusters.label(v);
-      std::uint32_t a = ring.back();
-      for (std::uint32_t b : ring) {
-        const std::uint32_t la = clusters.label(a);
-        const std::uint32_t lb = clusters.label(b);
-        if (v < a && v < b && lv != la && la != lb && lv != lb) initial.push_back(canonical({lv, la, lb}));
-        a = b;
+    // smallest vertex) rather than from all three: the same set, a third of the sort. By
+    // chunks of vertices in parallel; the set does not depend on the order it is gathered in.
+    const std::uint32_t nv = clusters.mesh().n_vertices();
+    constexpr std::uint32_t chunk = 65536;
+    std::vector<std::vector<Tri>> parts((nv + chunk - 1) / chunk);
+    tbb::parallel_for(std::size_t{0}, parts.size(), [&](std::size_t c) {
+      const auto end = static_cast<std::uint32_t>(std::min<std::size_t>(nv, (c + 1) * chunk));
+      for (auto v = static_cast<std::uint32_t>(c * chunk); v < end; ++v) {
+        const std::span<const std::uint32_t> ring = clusters.ring(v);
+        if (ring.empty()) continue;
+        const std::uint32_t lv = clusters.label(v);
+        std::uint32_t a = ring.back();
+        for (std::uint32_t b : ring) {
+          const std::uint32_t la = clusters.label(a);
+          const std::uint32_t lb = clusters.label(b);
+          if (v < a && v < b && lv != la && la != lb && lv != lb) parts[c].push_back(canonical({lv, la, lb}));
+          a = b;
+        }
       }
-    }
-    std::sort(initial.begin(), initial.end());
+    });
+    for (const std::vector<Tri>& part : parts) initial.insert(initial.end(), part.begin(), part.end());
+    tbb::parallel_sort(initial.begin(), initial.end());
     initial.erase(std::unique(initial.begin(), initial.end()), initial.end());
     TriangleSoup dh;
     dh.points = points;
@@ -1047,8 +1067,10 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   std::vector<std::uint32_t> touch;
   for (std::uint32_t w = n - 1; w >= 1;) {
     // About 64 steps at a time where the current mesh has many vertices, fewer where few are
-    // left (tries that meet an earlier step's proxies are wasted), one by one at the end.
-    const std::uint32_t k = speculate ? std::min(w, std::clamp<std::uint32_t>(w / 256, 1, 64)) : 1;
+    // left (tries that meet an earlier step's proxies are wasted), two from 512 down to 64
+    // (about 1 % of them dropped on bunny00), one by one at the end.
+    const std::uint32_t k =
+        !speculate ? 1 : std::min(w, w >= 512 ? std::min<std::uint32_t>(w / 256, 64) : (w >= 64 ? 2U : 1U));
     if (k == 1) {
       if ((n - 1 - w) % 256 == 0) report_progress(options.progress, "decimation", static_cast<double>(n - 1 - w) / n);
       (void)step(w, touch);
@@ -1101,7 +1123,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   // Arcs: triangles grouped by (creator, destroyer), the lattice representation.
   std::vector<std::uint32_t> order(mt.triangles.size());
   for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+  tbb::parallel_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {  // a total order
     const MtTriangle& x = mt.triangles[a];
     const MtTriangle& y = mt.triangles[b];
     return std::tie(x.creator, x.destroyer, a) < std::tie(y.creator, y.destroyer, b);

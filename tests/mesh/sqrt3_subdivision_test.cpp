@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <tbb/task_arena.h>
+
 #include "hpdsmt/mesh/exceptions.h"
 #include "hpdsmt/mesh/procedural.h"
 
@@ -285,4 +287,52 @@ TEST(Sqrt3Subdivision, SingleFaceRefinementIsAPlainSplit) {
   ASSERT_EQ(r.new_vertices.size(), 1u);
   EXPECT_EQ(m.valence(r.new_vertices[0]), 3u);
   EXPECT_EQ(r.vertex_face[0], Face(7));
+}
+
+// The uniform step flips its old edges in parallel (flip_split_edges); it must leave the mesh
+// exactly as flipping them one by one in index order does: every vertex's, halfedge's and
+// face's links equal, in TBB arenas of 1, 2 and 4 threads.
+TEST(Sqrt3Subdivision, ParallelFlipsAreTheOneByOneFlips) {
+  const auto one_by_one = [](TriangleMesh m) {
+    const std::uint32_t old_edges = m.n_edges();
+    m.split_all_faces();
+    for (std::uint32_t i = 0; i < old_edges; ++i) {
+      EXPECT_TRUE(m.is_flip_ok(Edge(i))) << "edge " << i;
+      m.flip(Edge(i));
+    }
+    return m;
+  };
+  const auto expect_same = [](const TriangleMesh& a, const TriangleMesh& b, const std::string& what) {
+    ASSERT_EQ(a.n_vertices(), b.n_vertices()) << what;
+    ASSERT_EQ(a.n_halfedges(), b.n_halfedges()) << what;
+    ASSERT_EQ(a.n_faces(), b.n_faces()) << what;
+    std::size_t differing = 0;
+    for (Vertex v : a.vertices()) {
+      differing += a.halfedge(v) != b.halfedge(v) || !(a.position(v) == b.position(v)) ? 1 : 0;
+    }
+    for (Halfedge h : a.halfedges()) {
+      differing += a.next(h) != b.next(h) || a.prev(h) != b.prev(h) || a.to_vertex(h) != b.to_vertex(h) ||
+                           a.face(h) != b.face(h)
+                       ? 1
+                       : 0;
+    }
+    for (Face f : a.faces()) differing += a.halfedge(f) != b.halfedge(f) ? 1 : 0;
+    EXPECT_EQ(differing, 0U) << what;
+    EXPECT_EQ(a.check_invariants(), "") << what;
+  };
+  const std::vector<std::pair<std::string, TriangleSoup>> shapes = {
+      {"icosphere", icosphere(3)}, {"torus", torus(3.0, 1.0, 40, 16)}, {"double torus", double_torus(3, 10)}};
+  for (const auto& [name, soup] : shapes) {
+    const TriangleMesh input = TriangleMesh::from_soup(soup);
+    const TriangleMesh expected = one_by_one(input);
+    for (const int threads : {1, 2, 4}) {
+      tbb::task_arena arena(threads);
+      TriangleMesh m = input;
+      Sqrt3Result r;
+      arena.execute([&] { r = sqrt3_subdivide(m); });
+      EXPECT_EQ(r.flipped_edges, input.n_edges()) << name;
+      EXPECT_EQ(r.unflipped_edges, 0U) << name;
+      expect_same(m, expected, name + ", " + std::to_string(threads) + " threads");
+    }
+  }
 }

@@ -177,6 +177,11 @@ class TriangleMesh {
   /// split(Face(i), face_centroid(*this, Face(i))) for i = 0 .. n_faces() - 1 in turn; in
   /// parallel. The uniform step of sqrt3 subdivision.
   void split_all_faces();
+  /// The flips of sqrt3's uniform step, in parallel: right after split_all_faces() of a closed
+  /// mesh with `old_vertices` vertices and `old_edges` edges in which no two faces share two
+  /// edges, flips every old edge, with the result (indices included) of flip(Edge(i)) for
+  /// i = 0 .. old_edges - 1 in turn (each of which is then is_flip_ok).
+  void flip_split_edges(std::uint32_t old_vertices, std::uint32_t old_edges);
   /// Splits edge e at a new vertex at p: each incident triangle becomes two.
   Vertex split(Edge e, const Vec3& p);
 
@@ -191,6 +196,8 @@ class TriangleMesh {
   // with the new edges ta = v -> a, tb = v -> b, tc = v -> c (split() and split_all_faces()); it
   // sets the three faces' halfedges and v's (face_halfedge_ must already hold f1 and f2).
   void wire_split(Face f, Face f1, Face f2, Halfedge h0, Halfedge ta, Halfedge tb, Halfedge tc, Vertex v);
+  // flip(e) without moving its end vertices' halfedges.
+  void relink_flip(Edge e);
   void link(Halfedge h, Halfedge n) {
     next_[h.idx] = n;
     prev_[n.idx] = h;
