@@ -3,6 +3,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <sstream>
@@ -54,7 +55,8 @@ TriangleMesh TriangleMesh::from_soup(const TriangleSoup& soup) {
       records.push_back({std::min(a, b), std::max(a, b), 3 * f + i});
     }
   }
-  std::sort(records.begin(), records.end(), [](const DirectedEdgeRecord& x, const DirectedEdgeRecord& y) {
+  // Corners are distinct: a total order, the same result from the parallel sort.
+  tbb::parallel_sort(records.begin(), records.end(), [](const DirectedEdgeRecord& x, const DirectedEdgeRecord& y) {
     return std::tie(x.lo, x.hi, x.corner) < std::tie(y.lo, y.hi, y.corner);
   });
 

@@ -11,6 +11,8 @@
 #include <tuple>
 #include <vector>
 
+#include <tbb/parallel_sort.h>
+
 #include "hpdsmt/mesh/exceptions.h"
 #include "hpdsmt/mesh/union_find.h"
 
@@ -73,7 +75,7 @@ TopologyReport analyze_topology(const TriangleSoup& soup) {
       std::sort(k.begin(), k.end());
       keys.emplace_back(k, f);
     }
-    std::sort(keys.begin(), keys.end());
+    tbb::parallel_sort(keys.begin(), keys.end());  // distinct pairs: the order is total
     for (std::size_t i = 1; i < keys.size(); ++i) {
       if (keys[i].first == keys[i - 1].first) {
         ++r.duplicate_triangles;
@@ -123,7 +125,8 @@ TopologyReport analyze_topology(const TriangleSoup& soup) {
       uses.push_back({std::min(a, b), std::max(a, b), 3 * f + i, a < b});
     }
   }
-  std::sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
+  // Corners are distinct: a total order, the same result from the parallel sort.
+  tbb::parallel_sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
     return std::tie(x.lo, x.hi, x.corner) < std::tie(y.lo, y.hi, y.corner);
   });
 

@@ -4,6 +4,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 #include <tbb/parallel_invoke.h>
 
 #include <CGAL/AABB_traits.h>
@@ -221,7 +222,8 @@ RestrictedDelaunayResult restricted_delaunay(const TriangleMesh& surface, const 
       out.push_back(oriented[i]);
     }
     result.dual_edges_tested = facets.size() - result.facets_skipped;
-    std::sort(out.begin(), out.end(), [](const Triangle& x, const Triangle& y) {
+    // Distinct triangles (one per facet): a total order, so the parallel sort gives the same.
+    tbb::parallel_sort(out.begin(), out.end(), [](const Triangle& x, const Triangle& y) {
       const Triangle sx = sorted_triple(x);
       const Triangle sy = sorted_triple(y);
       return sx != sy ? sx < sy : x < y;
