@@ -35,18 +35,19 @@ Sqrt3Result refine_faces(TriangleMesh& mesh, const std::vector<Face>& faces, con
   // last flip. Then the flips run in parallel.
   const bool every_flip_ok = all && [&] {
     std::atomic<bool> ok{true};
-    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, mesh.n_faces(), 4096),
-                      [&](const tbb::blocked_range<std::uint32_t>& r) {
-                        for (std::uint32_t i = r.begin(); i != r.end() && ok.load(std::memory_order_relaxed); ++i) {
-                          const Halfedge h = mesh.halfedge(Face(i));
-                          const Face g0 = mesh.face(TriangleMesh::opposite(h));
-                          const Face g1 = mesh.face(TriangleMesh::opposite(mesh.next(h)));
-                          const Face g2 = mesh.face(TriangleMesh::opposite(mesh.prev(h)));
-                          const bool simple = g0.is_valid() && g1.is_valid() && g2.is_valid() && g0 != g1 &&
-                                              g1 != g2 && g0 != g2 && g0.idx != i && g1.idx != i && g2.idx != i;
-                          if (!simple) ok.store(false, std::memory_order_relaxed);
-                        }
-                      });
+    tbb::parallel_for(
+        tbb::blocked_range<std::uint32_t>(0, mesh.n_faces(), 4096),
+        [&](const tbb::blocked_range<std::uint32_t>& r) {
+          for (std::uint32_t i = r.begin(); i != r.end() && ok.load(std::memory_order_relaxed); ++i) {
+            const Halfedge h = mesh.halfedge(Face(i));
+            const Face g0 = mesh.face(TriangleMesh::opposite(h));
+            const Face g1 = mesh.face(TriangleMesh::opposite(mesh.next(h)));
+            const Face g2 = mesh.face(TriangleMesh::opposite(mesh.prev(h)));
+            const bool simple = g0.is_valid() && g1.is_valid() && g2.is_valid() && g0 != g1 && g1 != g2 &&
+                                g0 != g2 && g0.idx != i && g1.idx != i && g2.idx != i;
+            if (!simple) ok.store(false, std::memory_order_relaxed);
+          }
+        });
     return ok.load();
   }();
   const std::uint32_t old_edges = mesh.n_edges();

@@ -56,9 +56,10 @@ TriangleMesh TriangleMesh::from_soup(const TriangleSoup& soup) {
     }
   }
   // Corners are distinct: a total order, the same result from the parallel sort.
-  tbb::parallel_sort(records.begin(), records.end(), [](const DirectedEdgeRecord& x, const DirectedEdgeRecord& y) {
-    return std::tie(x.lo, x.hi, x.corner) < std::tie(y.lo, y.hi, y.corner);
-  });
+  tbb::parallel_sort(records.begin(), records.end(),
+                     [](const DirectedEdgeRecord& x, const DirectedEdgeRecord& y) {
+                       return std::tie(x.lo, x.hi, x.corner) < std::tie(y.lo, y.hi, y.corner);
+                     });
 
   // corner -> halfedge index
   std::vector<std::uint32_t> corner_halfedge(records.size());

@@ -110,7 +110,8 @@ std::vector<std::uint64_t> morton_codes(const std::vector<Vec3>& points) {
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t i = r.begin(); i != r.end(); ++i) {
                         const Vec3& c = points[i];
-                        codes[i] = spread(q(c.x, lo.x)) | spread(q(c.y, lo.y)) << 1U | spread(q(c.z, lo.z)) << 2U;
+                        codes[i] =
+                            spread(q(c.x, lo.x)) | spread(q(c.y, lo.y)) << 1U | spread(q(c.z, lo.z)) << 2U;
                       }
                     });
   return codes;
@@ -122,8 +123,9 @@ std::vector<std::uint32_t> order_by(const std::vector<std::uint64_t>& codes) {
   std::vector<std::uint32_t> order(codes.size());
   for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
   // A total order: any sort, the parallel one too, gives the same permutation.
-  tbb::parallel_sort(order.begin(), order.end(),
-                     [&](std::uint32_t a, std::uint32_t b) { return std::tie(codes[a], a) < std::tie(codes[b], b); });
+  tbb::parallel_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return std::tie(codes[a], a) < std::tie(codes[b], b);
+  });
   std::vector<std::uint32_t> new_index(codes.size());
   for (std::uint32_t i = 0; i < order.size(); ++i) new_index[order[i]] = i;
   return new_index;
@@ -476,9 +478,11 @@ class Clustering {
   void build_rings() {
     const std::uint32_t nv = dense_.n_vertices();
     ring_span_.resize(nv);
-    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, nv, 16384), [&](const tbb::blocked_range<std::uint32_t>& r) {
-      for (std::uint32_t v = r.begin(); v != r.end(); ++v) ring_span_[v].size = dense_.valence(Vertex(v));
-    });
+    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, nv, 16384),
+                      [&](const tbb::blocked_range<std::uint32_t>& r) {
+                        for (std::uint32_t v = r.begin(); v != r.end(); ++v)
+                          ring_span_[v].size = dense_.valence(Vertex(v));
+                      });
     std::size_t total = 0;
     for (RingSpan& span : ring_span_) {
       span.begin = static_cast<std::uint32_t>(std::min<std::size_t>(total, none));
@@ -488,15 +492,16 @@ class Clustering {
     ring_.reserve(2 * total);  // refinement appends rings (address space only until written)
     ring_.resize(total);
     std::atomic<bool> boundary{false};
-    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, nv, 16384), [&](const tbb::blocked_range<std::uint32_t>& r) {
-      for (std::uint32_t v = r.begin(); v != r.end(); ++v) {
-        std::uint32_t* out = ring_.data() + ring_span_[v].begin;
-        dense_.for_each_outgoing(Vertex(v), [&](Halfedge h) {
-          if (dense_.is_boundary(h)) boundary.store(true, std::memory_order_relaxed);
-          *out++ = dense_.to_vertex(h).idx;
-        });
-      }
-    });
+    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, nv, 16384),
+                      [&](const tbb::blocked_range<std::uint32_t>& r) {
+                        for (std::uint32_t v = r.begin(); v != r.end(); ++v) {
+                          std::uint32_t* out = ring_.data() + ring_span_[v].begin;
+                          dense_.for_each_outgoing(Vertex(v), [&](Halfedge h) {
+                            if (dense_.is_boundary(h)) boundary.store(true, std::memory_order_relaxed);
+                            *out++ = dense_.to_vertex(h).idx;
+                          });
+                        }
+                      });
     if (boundary.load()) throw TopologyError("build_mt: the dense mesh has a boundary");
   }
 
@@ -581,7 +586,7 @@ class Clustering {
   std::uint32_t stamp_ = 0;
   std::vector<Seed> seeds_;            // the seeds of remove(), reused
   std::uint32_t seeds_of_ = none;      // the proxy whose removal seeds_ holds (noted by star())
-  SeedQueue queue_{/*binned=*/true};  // reused by the growths of remove()
+  SeedQueue queue_{/*binned=*/true};   // reused by the growths of remove()
   std::vector<std::pair<double, std::uint32_t>> best_;  // best pending seed per unlabelled vertex
 };
 
