@@ -107,6 +107,15 @@ class LevelSampler {
     for (const FaceGeometry& g : geometry_) total_area_ += g.area;
   }
 
+  /// The radius of every level, radii[w] for w = 1 .. n (radii[0] unused), as run() will get
+  /// them; before the first run().
+  void set_radii(std::vector<double> radii) {
+    radii_ = std::move(radii);
+    due_.assign(radii_.size() + 1, {});
+    due_[1].resize(mesh_.n_faces());
+    std::iota(due_[1].begin(), due_[1].end(), 0U);
+  }
+
   /// Per face, the registered neighbourhoods with entry radius below the current level's
   /// flood limit, in sample order.
   [[nodiscard]] const std::vector<std::vector<Ball>>& disks() const { return disks_; }
@@ -133,39 +142,52 @@ class LevelSampler {
 
     const std::uint32_t nf = mesh_.n_faces();
     constexpr std::uint32_t chunk = 4096;
-    const std::uint32_t n_chunks = (nf + chunk - 1) / chunk;
-    // First, in the same pass, forget the neighbourhood pieces no later use needs: only
-    // entries below the flood limit of this level's samples (which the grading of this level
-    // reads) stay. Then the faces not covered by the previous level's balls at this radius,
-    // found in parallel by fixed chunks kept in order. A face whose certified bound on the
-    // distance to the nearest sample is below the radius is covered without a test: the
-    // bound only decreases as samples are added.
+    // The faces not covered by the previous level's balls at this radius, found in parallel by
+    // fixed chunks. A face whose certified bound on the distance to the nearest sample is
+    // below the radius is covered without a test: the bound only decreases as samples are
+    // added. So only the faces due at this level, whose bound is at or above its radius, are
+    // visited: each face waits in the list of the first level whose radius its bound reaches
+    // (the radii decrease), and a level's cost does not grow with the whole mesh. A visited
+    // face first forgets the neighbourhood pieces no later use needs (entries at or above
+    // this level's flood limit); the other lists keep theirs until their face is due or
+    // touched (every reader skips entries above its radius), see the end of run().
     // (The buffers of a level are kept from level to level: large blocks freed and taken
     // again would be faulted in anew each time.)
     std::vector<Fragment>& fragments = buffers_.fragments;
     fragments.clear();
     {
       const double skip_below = radius * (1.0 - 1e-9);
+      std::vector<std::uint32_t> faces = std::move(due_[level]);
+      const auto n_due = static_cast<std::uint32_t>(faces.size());
+      const std::uint32_t n_due_chunks = (n_due + chunk - 1) / chunk;
       std::vector<std::vector<Fragment>>& open = buffers_.open;
-      open.resize(n_chunks);
+      open.resize(n_due_chunks);
       for (auto& part : open) part.clear();
-      tbb::parallel_for(std::uint32_t{0}, n_chunks, [&](std::uint32_t c) {
-        const std::uint32_t end = std::min(nf, (c + 1) * chunk);
-        for (std::uint32_t f = c * chunk; f < end; ++f) {
-          if (f + 4 < end && !disks_[f + 4].empty()) __builtin_prefetch(disks_[f + 4].data());
+      std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> later(n_due_chunks);  // (level, face)
+      tbb::parallel_for(std::uint32_t{0}, n_due_chunks, [&](std::uint32_t c) {
+        const std::uint32_t end = std::min(n_due, (c + 1) * chunk);
+        for (std::uint32_t i = c * chunk; i < end; ++i) {
+          const std::uint32_t f = faces[i];
+          if (i + 4 < end && !disks_[faces[i + 4]].empty()) __builtin_prefetch(disks_[faces[i + 4]].data());
           std::erase_if(disks_[f], [&](const Ball& b) { return !(b.enter < flood_limit); });
-          if (bound_[f] < skip_below) continue;
-          Fragment frag{f, 0, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
-          double bound = kInf;
-          if (covered(frag, disks_[f], &bound)) {
-            bound_[f] = bound;
-          } else {
-            bound_[f] = kInf;
-            frag.checked = static_cast<std::uint32_t>(disks_[f].size());
-            open[c].push_back(frag);
+          if (!(bound_[f] < skip_below)) {
+            Fragment frag{f, 0, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
+            double bound = kInf;
+            if (covered(frag, disks_[f], &bound)) {
+              bound_[f] = bound;
+            } else {
+              bound_[f] = kInf;
+              frag.checked = static_cast<std::uint32_t>(disks_[f].size());
+              open[c].push_back(frag);
+            }
           }
+          const std::uint32_t next = due_level(bound_[f], level);
+          if (next < due_.size()) later[c].emplace_back(next, f);
         }
       });
+      for (const auto& part : later) {
+        for (const auto& [w, f] : part) due_[w].push_back(f);
+      }
       for (const auto& part : open) fragments.insert(fragments.end(), part.begin(), part.end());
       // In the mesh's face order, whatever the sampler's numbering.
       std::sort(fragments.begin(), fragments.end(),
@@ -357,6 +379,15 @@ class LevelSampler {
                       (static_cast<double>(level - 1) + 0.5) / static_cast<double>(n_levels));
     }
     tbb::parallel_sort(touched_.begin(), touched_.end());
+    // The grading reads the lists of the touched faces: without the entries no later use
+    // needs, as a pass over every face would have left them.
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, touched_.size(), 1024),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                          std::erase_if(disks_[touched_[i]],
+                                        [&](const Ball& b) { return !(b.enter < flood_limit); });
+                        }
+                      });
     info.covering_radius = std::max(radius, blocked_cover_);
     info.total = samples_.size();
     info.added = samples_.size() - before;
@@ -486,6 +517,14 @@ class LevelSampler {
         out.kept.push_back(children[i]);
       }
     }
+  }
+
+  // The first level after `level` at which a face with this bound is due (bound at or above
+  // the level's radius), or due_.size() when none is.
+  [[nodiscard]] std::uint32_t due_level(double bound, std::uint32_t level) const {
+    auto w = static_cast<std::uint32_t>(level + 1);
+    while (w < radii_.size() && bound < radii_[w] * (1.0 - 1e-9)) ++w;
+    return w < radii_.size() ? w : static_cast<std::uint32_t>(due_.size());
   }
 
   // Starts loading face f's geometry and list of balls (a hint: no effect on the result).
@@ -877,6 +916,8 @@ class LevelSampler {
   // Per face, an upper bound on the localized distance from its points to the nearest
   // sample, from the last coverage test of the whole face (+inf: unknown).
   std::vector<double> bound_;
+  std::vector<double> radii_;                       // radii_[w]: the radius of level w
+  std::vector<std::vector<std::uint32_t>> due_;     // due_[w]: the faces to test at level w
   std::vector<Vec3> pos_;  // samples_[s].position, contiguous
   SampleGrid grid_;       // of pos_
   double radius_ = 0.0;
@@ -1172,6 +1213,11 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
     const auto radius_of = [&](std::uint32_t w) {
       return finest * std::pow(options.ratio, -static_cast<double>(n_levels - w));
     };
+    {
+      std::vector<double> radii(n_levels + 1, 0.0);
+      for (std::uint32_t w = 1; w <= n_levels; ++w) radii[w] = radius_of(w);
+      sampler.set_radii(std::move(radii));
+    }
     for (std::uint32_t w = 1; w <= n_levels; ++w) {
       const double r = radius_of(w);
       // The new samples flood up to the previous level's radius r_{w-1} (r_0 = r_1 / c):
