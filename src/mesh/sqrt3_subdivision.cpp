@@ -15,6 +15,30 @@
 namespace hpdsmt {
 namespace {
 
+// Whether the uniform step of `mesh` flips every edge, each is_flip_ok in its turn, so that
+// the flips can run in parallel (TriangleMesh::flip_split_edges): when the mesh is closed and
+// no two faces share two edges (so every vertex has valence 3 or more). After the splits both
+// sides of an old edge are thirds around two distinct centroids that no other old edge
+// joins, and an old vertex of valence k >= 3 keeps at least k + 1 edges until its last flip.
+bool every_old_edge_flips(const TriangleMesh& mesh) {
+  std::atomic<bool> ok{true};
+  tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, mesh.n_faces(), 4096),
+                    [&](const tbb::blocked_range<std::uint32_t>& r) {
+                      if (!ok.load(std::memory_order_relaxed)) return;  // a face already failed
+                      for (std::uint32_t i = r.begin(); i != r.end(); ++i) {
+                        const Face f(i);
+                        const Halfedge h = mesh.halfedge(f);
+                        const Face g0 = mesh.face(TriangleMesh::opposite(h));
+                        const Face g1 = mesh.face(TriangleMesh::opposite(mesh.next(h)));
+                        const Face g2 = mesh.face(TriangleMesh::opposite(mesh.prev(h)));
+                        const bool simple = g0.is_valid() && g1.is_valid() && g2.is_valid() && g0 != g1 &&
+                                            g1 != g2 && g0 != g2 && g0 != f && g1 != f && g2 != f;
+                        if (!simple) ok.store(false, std::memory_order_relaxed);
+                      }
+                    });
+  return ok.load();
+}
+
 // Splits `faces` (all distinct and in range), then flips the old edges with both sides in
 // `faces`. `refined(f)` says whether old face f is in `faces`.
 // `all`: `faces` is every face of the mesh.
@@ -28,37 +52,14 @@ Sqrt3Result refine_faces(TriangleMesh& mesh, const std::vector<Face>& faces, con
   // Only the edges of the refined faces are candidates (each seen from its lower face),
   // so a local step costs O(r), not O(E).
   std::vector<Edge> to_flip;
-  // The uniform step of a closed mesh in which no two faces share two edges (so every vertex
-  // has valence 3 or more) flips every edge, each is_flip_ok in its turn: after the splits
-  // both sides of an old edge are thirds around two distinct centroids that no other old
-  // edge joins, and an old vertex of valence k >= 3 keeps at least k + 1 edges until its
-  // last flip. Then the flips run in parallel.
-  const bool every_flip_ok = all && [&] {
-    std::atomic<bool> ok{true};
-    tbb::parallel_for(
-        tbb::blocked_range<std::uint32_t>(0, mesh.n_faces(), 4096),
-        [&](const tbb::blocked_range<std::uint32_t>& r) {
-          for (std::uint32_t i = r.begin(); i != r.end() && ok.load(std::memory_order_relaxed); ++i) {
-            const Halfedge h = mesh.halfedge(Face(i));
-            const Face g0 = mesh.face(TriangleMesh::opposite(h));
-            const Face g1 = mesh.face(TriangleMesh::opposite(mesh.next(h)));
-            const Face g2 = mesh.face(TriangleMesh::opposite(mesh.prev(h)));
-            const bool simple = g0.is_valid() && g1.is_valid() && g2.is_valid() && g0 != g1 && g1 != g2 &&
-                                g0 != g2 && g0.idx != i && g1.idx != i && g2.idx != i;
-            if (!simple) ok.store(false, std::memory_order_relaxed);
-          }
-        });
-    return ok.load();
-  }();
+  const bool parallel_flips = all && every_old_edge_flips(mesh);
   const std::uint32_t old_edges = mesh.n_edges();
-  if (every_flip_ok) {
-    // flip_split_edges below
-  } else if (all) {  // every interior edge, already in index order
+  if (all && !parallel_flips) {  // every interior edge, already in index order
     to_flip.reserve(mesh.n_edges());
     for (Edge e : mesh.edges()) {
       if (!mesh.is_boundary(e)) to_flip.push_back(e);
     }
-  } else {
+  } else if (!all) {
     for (Face f : faces) {
       Halfedge h = mesh.halfedge(f);
       for (int i = 0; i < 3; ++i, h = mesh.next(h)) {
@@ -80,7 +81,7 @@ Sqrt3Result refine_faces(TriangleMesh& mesh, const std::vector<Face>& faces, con
   }
 
   // Split keeps the old edges' indices and appends the new ones, and flip keeps them too.
-  if (every_flip_ok) {
+  if (parallel_flips) {
     mesh.flip_split_edges(old_vertices, old_edges);
     result.flipped_edges = old_edges;
   }
