@@ -92,27 +92,22 @@ class LevelSampler {
   LevelSampler(const TriangleMesh& mesh, std::vector<Sample>& samples,
                std::vector<std::vector<std::uint32_t>>& samples_in_face, const std::vector<FaceGeometry>& geometry,
                std::shared_ptr<const FaceAdjacency> adjacency, const std::vector<std::uint32_t>& order,
-               const SamplingOptions& options)
+               const std::vector<double>& radii, const SamplingOptions& options)
       : mesh_(mesh),
         samples_(samples),
         samples_in_face_(samples_in_face),
         geometry_(geometry),
         order_(order),
+        radii_(radii),
         options_(options),
         adjacency_(std::move(adjacency)),
         queries_([this] { return NeighborhoodQuery(mesh_, adjacency_); }),
         disks_(mesh.n_faces()),
         touched_level_(mesh.n_faces(), 0),
-        bound_(mesh.n_faces(), kInf) {
+        bound_(mesh.n_faces(), kInf),
+        due_(radii.size()) {
     for (const FaceGeometry& g : geometry_) total_area_ += g.area;
-  }
-
-  /// The radius of every level, radii[w] for w = 1 .. n (radii[0] unused), as run() will get
-  /// them; before the first run().
-  void set_radii(std::vector<double> radii) {
-    radii_ = std::move(radii);
-    due_.assign(radii_.size() + 1, {});
-    due_[1].resize(mesh_.n_faces());
+    due_[1].resize(mesh.n_faces());  // every bound is +inf: all faces are due at level 1
     std::iota(due_[1].begin(), due_[1].end(), 0U);
   }
 
@@ -125,9 +120,12 @@ class LevelSampler {
   /// The samples' positions, contiguous.
   [[nodiscard]] const std::vector<Vec3>& positions() const { return pos_; }
 
-  /// Samples level `level` at `radius`; its new samples flood up to `flood_limit` (the
-  /// previous level's radius, >= radius).
-  SamplingLevel run(std::uint32_t level, double radius, double flood_limit, std::uint32_t n_levels) {
+  /// Samples level `level` (1 .. n) at its radius; its new samples flood up to the previous
+  /// level's radius (the flood limit, radii[0] for level 1).
+  SamplingLevel run(std::uint32_t level) {
+    const double radius = radii_[level];
+    const double flood_limit = radii_[level - 1];
+    const auto n_levels = static_cast<std::uint32_t>(radii_.size() - 1);
     const auto t0 = Clock::now();
     SamplingLevel info;
     info.level = level;
@@ -153,10 +151,10 @@ class LevelSampler {
     // touched (every reader skips entries above its radius), see the end of run().
     // (The buffers of a level are kept from level to level: large blocks freed and taken
     // again would be faulted in anew each time.)
+    const auto stale = [&](const Ball& b) { return !(b.enter < flood_limit); };
     std::vector<Fragment>& fragments = buffers_.fragments;
     fragments.clear();
     {
-      const double skip_below = radius * (1.0 - 1e-9);
       std::vector<std::uint32_t> faces = std::move(due_[level]);
       const auto n_due = static_cast<std::uint32_t>(faces.size());
       const std::uint32_t n_due_chunks = (n_due + chunk - 1) / chunk;
@@ -169,17 +167,16 @@ class LevelSampler {
         for (std::uint32_t i = c * chunk; i < end; ++i) {
           const std::uint32_t f = faces[i];
           if (i + 4 < end && !disks_[faces[i + 4]].empty()) __builtin_prefetch(disks_[faces[i + 4]].data());
-          std::erase_if(disks_[f], [&](const Ball& b) { return !(b.enter < flood_limit); });
-          if (!(bound_[f] < skip_below)) {
-            Fragment frag{f, 0, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
-            double bound = kInf;
-            if (covered(frag, disks_[f], &bound)) {
-              bound_[f] = bound;
-            } else {
-              bound_[f] = kInf;
-              frag.checked = static_cast<std::uint32_t>(disks_[f].size());
-              open[c].push_back(frag);
-            }
+          std::erase_if(disks_[f], stale);
+          // Due: its bound is at or above this radius (due_level), so it is tested.
+          Fragment frag{f, 0, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
+          double bound = kInf;
+          if (covered(frag, disks_[f], &bound)) {
+            bound_[f] = bound;
+          } else {
+            bound_[f] = kInf;
+            frag.checked = static_cast<std::uint32_t>(disks_[f].size());
+            open[c].push_back(frag);
           }
           const std::uint32_t next = due_level(bound_[f], level);
           if (next < due_.size()) later[c].emplace_back(next, f);
@@ -384,8 +381,7 @@ class LevelSampler {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, touched_.size(), 1024),
                       [&](const tbb::blocked_range<std::size_t>& r) {
                         for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                          std::erase_if(disks_[touched_[i]],
-                                        [&](const Ball& b) { return !(b.enter < flood_limit); });
+                          std::erase_if(disks_[touched_[i]], stale);
                         }
                       });
     info.covering_radius = std::max(radius, blocked_cover_);
@@ -904,6 +900,7 @@ class LevelSampler {
   std::vector<std::vector<std::uint32_t>>& samples_in_face_;
   const std::vector<FaceGeometry>& geometry_;
   const std::vector<std::uint32_t>& order_;
+  const std::vector<double>& radii_;  // radii_[w]: the radius of level w, radii_[0] = r_1 / c
   const SamplingOptions& options_;
   std::shared_ptr<const FaceAdjacency> adjacency_;
   tbb::enumerable_thread_specific<NeighborhoodQuery> queries_;
@@ -916,8 +913,7 @@ class LevelSampler {
   // Per face, an upper bound on the localized distance from its points to the nearest
   // sample, from the last coverage test of the whole face (+inf: unknown).
   std::vector<double> bound_;
-  std::vector<double> radii_;                       // radii_[w]: the radius of level w
-  std::vector<std::vector<std::uint32_t>> due_;     // due_[w]: the faces to test at level w
+  std::vector<std::vector<std::uint32_t>> due_;  // due_[w]: the faces to test at level w
   std::vector<Vec3> pos_;  // samples_[s].position, contiguous
   SampleGrid grid_;       // of pos_
   double radius_ = 0.0;
@@ -1208,23 +1204,19 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
   {
     const auto t0 = Clock::now();
     double grading = 0.0;
-    LevelSampler sampler(mesh, samples, samples_in_face, geometry, adjacency, order, options);
-    ClosePairs close_pairs;
-    const auto radius_of = [&](std::uint32_t w) {
-      return finest * std::pow(options.ratio, -static_cast<double>(n_levels - w));
-    };
-    {
-      std::vector<double> radii(n_levels + 1, 0.0);
-      for (std::uint32_t w = 1; w <= n_levels; ++w) radii[w] = radius_of(w);
-      sampler.set_radii(std::move(radii));
+    // radii[w] = r_w; the new samples of level w flood up to the previous level's radius
+    // r_{w-1} (r_0 = r_1 / c): the grading of this level and of the later ones reads no farther.
+    std::vector<double> radii(n_levels + 1);
+    for (std::uint32_t w = 0; w <= n_levels; ++w) {
+      radii[w] = finest * std::pow(options.ratio, -static_cast<double>(n_levels - w));
     }
+    LevelSampler sampler(mesh, samples, samples_in_face, geometry, adjacency, order, radii, options);
+    ClosePairs close_pairs;
     for (std::uint32_t w = 1; w <= n_levels; ++w) {
-      const double r = radius_of(w);
-      // The new samples flood up to the previous level's radius r_{w-1} (r_0 = r_1 / c):
-      // the grading of this level and of the later ones reads no farther.
-      const double flood_limit = radius_of(w - 1);
+      const double r = radii[w];
+      const double flood_limit = radii[w - 1];
       const auto begin = static_cast<std::uint32_t>(samples.size());
-      result.levels.push_back(sampler.run(w, r, flood_limit, n_levels));
+      result.levels.push_back(sampler.run(w));
       SamplingLevel& info = result.levels.back();
       if (options.count_misplaced_pairs) {
         const auto& candidates = close_pairs.update(samples, begin, r);
