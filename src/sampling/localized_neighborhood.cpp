@@ -103,7 +103,7 @@ NeighborhoodQuery::NeighborhoodQuery(const TriangleMesh& mesh, std::shared_ptr<c
 
 bool NeighborhoodQuery::next_generation() {
   if (++generation_ == 0) {
-    for (Mark& m : marks_) m.stamp = 0;
+    for (Mark& m : marks_) m.stamp = m.queued = 0;
     generation_ = 1;
   }
   return true;
@@ -140,7 +140,8 @@ const std::vector<std::uint32_t>& NeighborhoodQuery::faces_within(const Vec3& ce
   return faces_;
 }
 
-template <bool kToTarget>
+// entry_radius(): a Dijkstra-like flood in (entry radius, face) order, which stops at the
+// target.
 double NeighborhoodQuery::bottleneck_flood(const Vec3& center, std::uint32_t start_face, std::uint32_t target_face,
                                            double limit) {
   next_generation();
@@ -148,7 +149,6 @@ double NeighborhoodQuery::bottleneck_flood(const Vec3& center, std::uint32_t sta
   Mark* marks = marks_.data();
   const std::uint32_t generation = generation_;
   const double limit2_out = limit * limit * above;
-  if (!kToTarget) entries_.clear();
   std::vector<HeapItem>& heap = heap_;
   heap.clear();
   const auto push = [&heap](double d, std::uint32_t f) {
@@ -165,11 +165,7 @@ double NeighborhoodQuery::bottleneck_flood(const Vec3& center, std::uint32_t sta
     Mark& mf = marks[f];
     if (d > mf.best) continue;
     if (mf.best < 0.0) continue;  // already finished
-    if (kToTarget) {
-      if (f == target_face) return d;
-    } else {
-      entries_.emplace_back(f, d);
-    }
+    if (f == target_face) return d;
     mf.best = -1.0;  // finished
     const FaceAdjacency::Record& rec = faces[f];
     for (std::uint32_t k = 0; k < 3; ++k) {
@@ -195,14 +191,62 @@ double NeighborhoodQuery::bottleneck_flood(const Vec3& center, std::uint32_t sta
 const std::vector<std::pair<std::uint32_t, double>>& NeighborhoodQuery::entry_radii(const Vec3& center,
                                                                                     std::uint32_t start_face,
                                                                                     double limit) {
-  bottleneck_flood<false>(center, start_face, Face::invalid_index, limit);
-  // Faces are finished in (entry radius, face index) order: already sorted.
+  // The entry radius of a face is the smallest, over the paths of faces from the start face,
+  // of the largest distance from the centre to an edge crossed: the fixed point of
+  // e(g) = min over neighbours f of max(e(f), |centre - shared edge|), e(start) = 0. It is
+  // found here by relaxing in first-in first-out order until nothing changes (a face whose
+  // value drops is visited again): no heap, and on a surface a face's value seldom drops
+  // once set. min and max round nothing, so the values are those of a Dijkstra-like flood
+  // (entry_radius's) bit for bit, whatever the order of the relaxations.
+  next_generation();
+  const FaceAdjacency::Record* faces = adjacency_->faces.data();
+  Mark* marks = marks_.data();
+  const std::uint32_t generation = generation_;
+  const double limit2_out = limit * limit * above;
+  entries_.clear();
+  std::vector<std::uint32_t>& queue = stack_;
+  std::vector<std::uint32_t>& reached = faces_;
+  queue.clear();
+  reached.clear();
+  marks[start_face] = {0.0, generation, generation};
+  queue.push_back(start_face);
+  reached.push_back(start_face);
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const std::uint32_t f = queue[head];
+    marks[f].queued = 0;
+    const double d = marks[f].best;
+    const FaceAdjacency::Record& rec = faces[f];
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      const std::uint32_t g = rec.neighbor[k];
+      if (g == Face::invalid_index) continue;
+      Mark& mg = marks[g];
+      const bool seen = mg.stamp == generation;
+      if (seen && !(d < mg.best)) continue;  // max(d, .) >= d cannot improve it
+      const double d2 = segment_distance2(center, rec.corner[k], rec.corner[k == 2 ? 0 : k + 1]);
+      if (d2 > limit2_out) continue;  // sqrt(d2) >= limit: not entered below the limit
+      const double enter = std::max(d, std::sqrt(d2));
+      if (!(enter < limit)) continue;
+      if (!seen) {
+        mg = {enter, generation, generation};
+        queue.push_back(g);
+        reached.push_back(g);
+      } else if (enter < mg.best) {
+        mg.best = enter;
+        if (mg.queued != generation) {
+          mg.queued = generation;
+          queue.push_back(g);
+        }
+      }
+    }
+  }
+  entries_.reserve(reached.size());
+  for (const std::uint32_t g : reached) entries_.emplace_back(g, marks[g].best);
   return entries_;
 }
 
 double NeighborhoodQuery::entry_radius(const Vec3& center, std::uint32_t start_face, std::uint32_t target_face,
                                        double limit) {
-  return bottleneck_flood<true>(center, start_face, target_face, limit);
+  return bottleneck_flood(center, start_face, target_face, limit);
 }
 
 }  // namespace hpdsmt

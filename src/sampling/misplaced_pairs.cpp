@@ -6,6 +6,10 @@
 #include <map>
 #include <memory>
 
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
 #include "hpdsmt/sampling/localized_neighborhood.h"
 #include "sampling/point_grid.h"
 
@@ -58,17 +62,6 @@ MisplacedPairs count_misplaced_pairs(const TriangleMesh& mesh, const std::vector
   std::vector<Vec3> pos(samples.size());
   for (std::size_t i = 0; i < samples.size(); ++i) pos[i] = position(mesh, samples[i]);
 
-  NeighborhoodQuery query(mesh);
-  std::map<std::uint32_t, std::vector<std::uint32_t>> reach;  // sample -> sorted faces of N_beta
-  const auto faces_of = [&](std::uint32_t s) -> const std::vector<std::uint32_t>& {
-    auto it = reach.find(s);
-    if (it == reach.end()) {
-      std::vector<std::uint32_t> f = query.faces_within(pos[s], samples[s].face, beta);
-      std::sort(f.begin(), f.end());
-      it = reach.emplace(s, std::move(f)).first;
-    }
-    return it->second;
-  };
   // Other samples that may own points of a pair's shared faces: those in the 27 grid cells
   // of size 2 beta around p. With few candidates, a scan of all samples finds the same set
   // without building the grid.
@@ -80,82 +73,109 @@ MisplacedPairs count_misplaced_pairs(const TriangleMesh& mesh, const std::vector
     return std::array<long, 3>{static_cast<long>(std::floor(x.x / h)), static_cast<long>(std::floor(x.y / h)),
                                static_cast<long>(std::floor(x.z / h))};
   };
-  for (const auto& pair : candidates) {
-    const std::uint32_t p = pair.first;  // plain names: lambdas below capture them
-    const std::uint32_t q = pair.second;
-    const std::vector<std::uint32_t>& fp = faces_of(p);  // std::map: references stay valid
-    const std::vector<std::uint32_t>& fq = faces_of(q);
-    std::vector<std::uint32_t> shared;
-    std::set_intersection(fp.begin(), fp.end(), fq.begin(), fq.end(), std::back_inserter(shared));
-    if (shared.empty()) continue;
-    // Other samples that may own points of the shared faces.
-    std::vector<std::uint32_t> others;
-    if (scan) {
-      const auto cp = cell(pos[p]);
-      const auto key = [](long v) { return static_cast<std::uint64_t>(v) & 0x1fffffULL; };
-      for (std::uint32_t t = 0; t < pos.size(); ++t) {
-        if (t == p || t == q) continue;
-        const auto ct = cell(pos[t]);
-        // Same cells as the grid's (its keys wrap at 21 bits per axis).
-        bool near = true;
-        for (int k = 0; k < 3 && near; ++k) {
-          const std::uint64_t d = (key(ct[k]) - key(cp[k])) & 0x1fffffULL;
-          near = d <= 1 || d == 0x1fffffULL;
+  // The pairs are decided in parallel (their floods, of radius beta, can each cover much of
+  // the mesh); each thread keeps its own floods.
+  struct Scratch {
+    NeighborhoodQuery query;
+    std::map<std::uint32_t, std::vector<std::uint32_t>> reach;  // sample -> sorted faces of N_beta
+  };
+  const auto adjacency = std::make_shared<const FaceAdjacency>(mesh);
+  tbb::enumerable_thread_specific<Scratch> scratch([&] {
+    return Scratch{NeighborhoodQuery(mesh, adjacency), {}};
+  });
+  std::vector<char> is_adjacent(candidates.size(), 0);
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, candidates.size(), 1),
+      [&](const tbb::blocked_range<std::size_t>& range) {
+        Scratch& local = scratch.local();
+        const auto faces_of = [&](std::uint32_t s) -> const std::vector<std::uint32_t>& {
+          auto it = local.reach.find(s);
+          if (it == local.reach.end()) {
+            std::vector<std::uint32_t> f = local.query.faces_within(pos[s], samples[s].face, beta);
+            std::sort(f.begin(), f.end());
+            it = local.reach.emplace(s, std::move(f)).first;
+          }
+          return it->second;
+        };
+        for (std::size_t ci = range.begin(); ci != range.end(); ++ci) {
+          const std::uint32_t p = candidates[ci].first;  // plain names: lambdas below capture them
+          const std::uint32_t q = candidates[ci].second;
+          const std::vector<std::uint32_t>& fp = faces_of(p);  // std::map: references stay valid
+          const std::vector<std::uint32_t>& fq = faces_of(q);
+          std::vector<std::uint32_t> shared;
+          std::set_intersection(fp.begin(), fp.end(), fq.begin(), fq.end(), std::back_inserter(shared));
+          if (shared.empty()) continue;
+          // Other samples that may own points of the shared faces.
+          std::vector<std::uint32_t> others;
+          if (scan) {
+            const auto cp = cell(pos[p]);
+            const auto key = [](long v) { return static_cast<std::uint64_t>(v) & 0x1fffffULL; };
+            for (std::uint32_t t = 0; t < pos.size(); ++t) {
+              if (t == p || t == q) continue;
+              const auto ct = cell(pos[t]);
+              // Same cells as the grid's (its keys wrap at 21 bits per axis).
+              bool near = true;
+              for (int k = 0; k < 3 && near; ++k) {
+                const std::uint64_t d = (key(ct[k]) - key(cp[k])) & 0x1fffffULL;
+                near = d <= 1 || d == 0x1fffffULL;
+              }
+              if (near) others.push_back(t);
+            }
+          } else {
+            grid->for_each_near(pos[p], [&](std::uint32_t t) {
+              if (t != p && t != q) others.push_back(t);
+            });
+          }
+          std::sort(others.begin(), others.end());
+          bool adjacent = false;
+          for (std::uint32_t f : shared) {
+            const auto v = mesh.vertices(Face(f));
+            const std::array<Vec3, 3> c = {mesh.position(v[0]), mesh.position(v[1]), mesh.position(v[2])};
+            // Bisector plane of p and q cut with the triangle: a segment [a, b].
+            const Vec3 n = pos[q] - pos[p];
+            const Vec3 m = (pos[p] + pos[q]) * 0.5;
+            std::array<Vec3, 3> hits{};
+            int n_hits = 0;
+            for (int e = 0; e < 3 && n_hits < 3; ++e) {
+              const Vec3& x = c[e];
+              const Vec3& y = c[(e + 1) % 3];
+              const double dx = dot(x - m, n);
+              const double dy = dot(y - m, n);
+              if ((dx <= 0.0 && dy > 0.0) || (dx > 0.0 && dy <= 0.0))
+                hits[n_hits++] = x + (y - x) * (dx / (dx - dy));
+            }
+            if (n_hits < 2) continue;
+            double lo = 0.0;
+            double hi = 1.0;
+            // Only points inside N_beta(p) (hence of q too, on the bisector) can be owned by p.
+            {
+              const Vec3 d = hits[1] - hits[0];
+              const Vec3 w = hits[0] - pos[p];
+              const double qa = squared_norm(d);
+              const double qb = 2.0 * dot(d, w);
+              const double qc = squared_norm(w) - beta * beta;
+              const double disc = qb * qb - 4.0 * qa * qc;
+              if (qa <= 0.0 || disc <= 0.0) continue;
+              const double root = std::sqrt(disc);
+              lo = std::max(lo, (-qb - root) / (2.0 * qa));
+              hi = std::min(hi, (-qb + root) / (2.0 * qa));
+              if (lo > hi) continue;
+            }
+            for (std::uint32_t t : others) {
+              const std::vector<std::uint32_t>& ft = faces_of(t);
+              if (!std::binary_search(ft.begin(), ft.end(), f)) continue;
+              clip_to_halfspace(hits[0], hits[1], pos[p], pos[t], lo, hi);
+              if (lo > hi) break;
+            }
+            if (lo <= hi) {
+              adjacent = true;
+              break;
+            }
+          }
+          is_adjacent[ci] = adjacent ? 1 : 0;
         }
-        if (near) others.push_back(t);
-      }
-    } else {
-      grid->for_each_near(pos[p], [&](std::uint32_t t) {
-        if (t != p && t != q) others.push_back(t);
       });
-    }
-    std::sort(others.begin(), others.end());
-    bool adjacent = false;
-    for (std::uint32_t f : shared) {
-      const auto v = mesh.vertices(Face(f));
-      const std::array<Vec3, 3> c = {mesh.position(v[0]), mesh.position(v[1]), mesh.position(v[2])};
-      // Bisector plane of p and q cut with the triangle: a segment [a, b].
-      const Vec3 n = pos[q] - pos[p];
-      const Vec3 m = (pos[p] + pos[q]) * 0.5;
-      std::array<Vec3, 3> hits{};
-      int n_hits = 0;
-      for (int e = 0; e < 3 && n_hits < 3; ++e) {
-        const Vec3& x = c[e];
-        const Vec3& y = c[(e + 1) % 3];
-        const double dx = dot(x - m, n);
-        const double dy = dot(y - m, n);
-        if ((dx <= 0.0 && dy > 0.0) || (dx > 0.0 && dy <= 0.0)) hits[n_hits++] = x + (y - x) * (dx / (dx - dy));
-      }
-      if (n_hits < 2) continue;
-      double lo = 0.0;
-      double hi = 1.0;
-      // Only points inside N_beta(p) (hence of q too, on the bisector) can be owned by p.
-      {
-        const Vec3 d = hits[1] - hits[0];
-        const Vec3 w = hits[0] - pos[p];
-        const double qa = squared_norm(d);
-        const double qb = 2.0 * dot(d, w);
-        const double qc = squared_norm(w) - beta * beta;
-        const double disc = qb * qb - 4.0 * qa * qc;
-        if (qa <= 0.0 || disc <= 0.0) continue;
-        const double root = std::sqrt(disc);
-        lo = std::max(lo, (-qb - root) / (2.0 * qa));
-        hi = std::min(hi, (-qb + root) / (2.0 * qa));
-        if (lo > hi) continue;
-      }
-      for (std::uint32_t t : others) {
-        const std::vector<std::uint32_t>& ft = faces_of(t);
-        if (!std::binary_search(ft.begin(), ft.end(), f)) continue;
-        clip_to_halfspace(hits[0], hits[1], pos[p], pos[t], lo, hi);
-        if (lo > hi) break;
-      }
-      if (lo <= hi) {
-        adjacent = true;
-        break;
-      }
-    }
-    if (adjacent) ++out.misplaced;
-  }
+  out.misplaced = static_cast<std::size_t>(std::count(is_adjacent.begin(), is_adjacent.end(), 1));
   return out;
 }
 

@@ -80,6 +80,14 @@ class SampleGrid {
     const double r2 = r * r;
     return grid_.any_in_box(x, r, [&](std::uint32_t s) { return squared_distance(positions[s], x) < r2; });
   }
+  /// f(s) for every sample s closer than r to x (r at most half the cell size).
+  template <class F>
+  void for_each_within(const Vec3& x, double r, const std::vector<Vec3>& positions, F&& f) const {
+    const double r2 = r * r;
+    grid_.for_each_in_box(x, r, [&](std::uint32_t s) {
+      if (squared_distance(positions[s], x) < r2) f(s);
+    });
+  }
 
  private:
   PointGrid grid_;
@@ -117,6 +125,8 @@ class LevelSampler {
   /// The faces whose list holds a sample of the last level run, in increasing order (the
   /// sampler's numbering follows a space-filling curve: neighbouring faces' data are near).
   [[nodiscard]] const std::vector<std::uint32_t>& touched() const { return touched_; }
+  /// The samples in a grid whose cells are at least twice the last level's radius.
+  [[nodiscard]] const SampleGrid& grid() const { return grid_; }
   /// The samples' positions, contiguous.
   [[nodiscard]] const std::vector<Vec3>& positions() const { return pos_; }
 
@@ -838,10 +848,10 @@ class LevelSampler {
   // later levels and the grading), as entry_radii gives them.
   // `since`: the point lies in no neighbourhood of the samples before it.
   // True when N_r(q) holds a sample: the faces of N_r(q) are those of `reach` entered
-  // below r, first in the list.
+  // below r (in no particular order in the list).
   bool holds_sample(const Vec3& q, std::span<const std::pair<std::uint32_t, double>> reach) const {
     for (const auto& [g, enter] : reach) {
-      if (!(enter < radius_)) break;
+      if (!(enter < radius_)) continue;
       for (std::uint32_t s : samples_in_face_[g]) {
         if (squared_distance(pos_[s], q) < radius2_) return true;
       }
@@ -1067,22 +1077,18 @@ std::vector<std::uint32_t> grade_level_from_lists(std::vector<Sample>& samples, 
 
 // Pairs of samples closer than alpha in space, kept from level to level: the pairs of P_w
 // closer than r_w are those of P_{w-1} closer than r_{w-1} that still are, and those with a
-// new sample, found in a grid of all samples whose cells are at least 2 r_w, so that the
-// ball B(p, r_w) meets about 2 x 2 x 2 cells (rebuilt when the radius halves).
+// new sample, found in the sampler's grid of all samples (its cells are at least 2 r_w, so
+// that the ball B(p, r_w) meets about 2 x 2 x 2 of them).
 class ClosePairs {
  public:
-  const std::vector<std::pair<std::uint32_t, std::uint32_t>>& update(const std::vector<Sample>& samples,
-                                                                     std::uint32_t begin, double alpha) {
+  const std::vector<std::pair<std::uint32_t, std::uint32_t>>& update(const std::vector<Vec3>& positions,
+                                                                     const SampleGrid& grid, std::uint32_t begin,
+                                                                     double alpha) {
     const double alpha2 = alpha * alpha;
-    const auto end = static_cast<std::uint32_t>(samples.size());
+    const auto end = static_cast<std::uint32_t>(positions.size());
     std::erase_if(pairs_, [&](const std::pair<std::uint32_t, std::uint32_t>& p) {
-      return !(squared_distance(samples[p.first].position, samples[p.second].position) < alpha2);
+      return !(squared_distance(positions[p.first], positions[p.second]) < alpha2);
     });
-    if (!(grid_.cell_size() > 0.0) || 4.0 * alpha < grid_.cell_size()) {
-      grid_ = PointGrid(2.0 * alpha);
-      for (std::uint32_t i = 0; i < begin; ++i) grid_.insert(i, samples[i].position);
-    }
-    for (std::uint32_t j = begin; j < end; ++j) grid_.insert(j, samples[j].position);
     // The new samples' pairs, found in parallel by fixed chunks (the pairs are sorted below).
     constexpr std::uint32_t chunk = 1024;
     const std::uint32_t n_chunks = (end - begin + chunk - 1) / chunk;
@@ -1091,9 +1097,9 @@ class ClosePairs {
       std::vector<std::pair<std::uint32_t, std::uint32_t>>& out = found_[c];
       out.clear();
       for (std::uint32_t j = begin + c * chunk; j < std::min(end, begin + (c + 1) * chunk); ++j) {
-        const Vec3& pj = samples[j].position;
-        grid_.for_each_in_box(pj, alpha, [&](std::uint32_t i) {
-          if (i < j && squared_distance(samples[i].position, pj) < alpha2) out.emplace_back(i, j);
+        const Vec3& pj = positions[j];
+        grid.for_each_within(pj, alpha, positions, [&](std::uint32_t i) {
+          if (i < j) out.emplace_back(i, j);
         });
       }
     });
@@ -1103,7 +1109,6 @@ class ClosePairs {
   }
 
  private:
-  PointGrid grid_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_;
   std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> found_;
 };
@@ -1219,7 +1224,7 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
       result.levels.push_back(sampler.run(w));
       SamplingLevel& info = result.levels.back();
       if (options.count_misplaced_pairs) {
-        const auto& candidates = close_pairs.update(samples, begin, r);
+        const auto& candidates = close_pairs.update(sampler.positions(), sampler.grid(), begin, r);
         if (!candidates.empty()) {
           std::vector<SurfacePoint> where;
           where.reserve(samples.size());

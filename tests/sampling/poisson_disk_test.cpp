@@ -136,6 +136,67 @@ TEST(LocalizedNeighborhood, ThinWallSeparatesTheTwoSides) {
   }
 }
 
+// The entry radii against a plain Bellman-Ford relaxation of their definition: e(start) = 0,
+// e(g) = min over neighbours f of max(e(f), distance from the centre to the shared edge),
+// kept below the limit. min and max round nothing, so the values must agree bit for bit, as
+// must entry_radius() (a Dijkstra-like flood to one face).
+TEST(LocalizedNeighborhood, EntryRadiiAreTheBottleneckDistances) {
+  const std::vector<TriangleMesh> meshes = {TriangleMesh::from_soup(box({1.0, 1.0, 0.04}, 0.05)),
+                                            TriangleMesh::from_soup(double_torus(3, 10)),
+                                            TriangleMesh::from_soup(torus(1.0, 0.2, 40, 12))};
+  for (const TriangleMesh& mesh : meshes) {
+    NeighborhoodQuery query(mesh);
+    // (dense_test_points adds every vertex and face centre: a dozen of all of them.)
+    const auto all = dense_test_points(mesh, 40, 17);
+    std::vector<SurfacePoint> pts;
+    for (std::size_t i = 0; i < all.size(); i += all.size() / 12) pts.push_back(all[i]);
+    for (const double limit : {0.05, 0.3, 1.5}) {
+      for (const SurfacePoint& p : pts) {
+        const Vec3 c = position(mesh, p);
+        std::vector<double> e(mesh.n_faces(), std::numeric_limits<double>::infinity());
+        e[p.face] = 0.0;
+        for (bool changed = true; changed;) {
+          changed = false;
+          for (Face f : mesh.faces()) {
+            if (!(e[f.idx] < limit)) continue;
+            Halfedge h = mesh.halfedge(f);
+            for (int k = 0; k < 3; ++k, h = mesh.next(h)) {
+              const Face g = mesh.face(TriangleMesh::opposite(h));
+              const double d = point_segment_distance(c, mesh.position(mesh.from_vertex(h)),
+                                                      mesh.position(mesh.to_vertex(h)));
+              const double enter = std::max(e[f.idx], d);
+              if (enter < limit && enter < e[g.idx]) {
+                e[g.idx] = enter;
+                changed = true;
+              }
+            }
+          }
+        }
+        std::vector<char> listed(mesh.n_faces(), 0);
+        const auto& entries = query.entry_radii(c, p.face, limit);
+        ASSERT_FALSE(entries.empty());
+        EXPECT_EQ(entries.front().first, p.face);
+        EXPECT_EQ(entries.front().second, 0.0);
+        for (const auto& [f, enter] : entries) {
+          ASSERT_EQ(listed[f], 0) << "face " << f << " listed twice";
+          listed[f] = 1;
+          EXPECT_EQ(enter, e[f]) << "face " << f << ", limit " << limit;
+        }
+        std::vector<std::pair<std::uint32_t, double>> copy(entries.begin(), entries.end());
+        for (std::uint32_t f = 0; f < mesh.n_faces(); ++f) {
+          if (listed[f] == 0) {
+            EXPECT_FALSE(e[f] < limit) << "face " << f << " missing, limit " << limit;
+          }
+        }
+        // Every tenth face, and every listed one near the start, through entry_radius().
+        for (std::size_t i = 0; i < copy.size(); i += copy.size() < 50 ? 1 : 10) {
+          EXPECT_EQ(query.entry_radius(c, p.face, copy[i].first, limit), copy[i].second);
+        }
+      }
+    }
+  }
+}
+
 TEST(PoissonDisk, SphereHierarchyHasAllProperties) {
   const TriangleMesh mesh = TriangleMesh::from_soup(icosphere(3));
   SamplingOptions opt;

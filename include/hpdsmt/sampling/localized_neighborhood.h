@@ -60,8 +60,10 @@ class NeighborhoodQuery {
   /// The reference stays valid until the next query.
   const std::vector<std::uint32_t>& faces_within(const Vec3& center, std::uint32_t start_face, double radius);
 
-  /// For each face reached with entry radius < limit: (face, entry radius), start face with 0.
-  /// Sorted by entry radius, ties by face (in the adjacency's numbering).
+  /// For each face reached with entry radius < limit: (face, entry radius), the start face
+  /// first, with 0. The entry radius of a face is the smallest r for which N_r(center) meets
+  /// it. The faces (in the adjacency's numbering) are in the order the flood first reached
+  /// them: the same for the same query, not sorted by radius.
   const std::vector<std::pair<std::uint32_t, double>>& entry_radii(const Vec3& center, std::uint32_t start_face,
                                                                     double limit);
 
@@ -73,7 +75,6 @@ class NeighborhoodQuery {
 
  private:
   bool next_generation();
-  template <bool kToTarget>
   double bottleneck_flood(const Vec3& center, std::uint32_t start_face, std::uint32_t target_face, double limit);
 
   const TriangleMesh& mesh_;
@@ -83,6 +84,7 @@ class NeighborhoodQuery {
   struct Mark {
     double best = 0.0;
     std::uint32_t stamp = 0;
+    std::uint32_t queued = 0;  // entry_radii: the generation of the query whose queue holds the face
   };
   std::vector<Mark> marks_;
   std::uint32_t generation_ = 0;
