@@ -463,10 +463,15 @@ class LevelSampler {
           std::sqrt(std::max({squared_distance(mid, c0), squared_distance(mid, c1), squared_distance(mid, c2)}));
       const double reach = (radius_ + big_r) * (1.0 + 1e-9);
       const double reach2 = reach * reach;
-      out.near.clear();
+      // Every ball is copied and the count advances only for those kept: no branch to
+      // mispredict on each ball.
+      out.near.resize(all_balls.size());
+      std::size_t n_near = 0;
       for (const Ball& ball : all_balls) {
-        if (ball.enter < radius_ && squared_distance(ball.p, mid) < reach2) out.near.push_back(ball);
+        out.near[n_near] = ball;
+        n_near += ball.enter < radius_ && squared_distance(ball.p, mid) < reach2 ? 1 : 0;
       }
+      out.near.resize(n_near);
     }
     const std::span<const Ball> near(out.near);
     // The fragment's corners and edge midpoints (its children's corners), and which of them
