@@ -1086,9 +1086,9 @@ std::vector<std::uint32_t> grade_level_from_lists(std::vector<Sample>& samples, 
 // that the ball B(p, r_w) meets about 2 x 2 x 2 of them).
 class ClosePairs {
  public:
-  const std::vector<std::pair<std::uint32_t, std::uint32_t>>& update(const std::vector<Vec3>& positions,
-                                                                     const SampleGrid& grid, std::uint32_t begin,
-                                                                     double alpha) {
+  using Pairs = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
+  const Pairs& update(const std::vector<Vec3>& positions, const SampleGrid& grid, std::uint32_t begin,
+                      double alpha) {
     const double alpha2 = alpha * alpha;
     const auto end = static_cast<std::uint32_t>(positions.size());
     std::erase_if(pairs_, [&](const std::pair<std::uint32_t, std::uint32_t>& p) {
