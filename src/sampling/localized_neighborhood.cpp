@@ -204,13 +204,12 @@ const std::vector<std::pair<std::uint32_t, double>>& NeighborhoodQuery::entry_ra
   const std::uint32_t generation = generation_;
   const double limit2_out = limit * limit * above;
   entries_.clear();
+  // entries_ lists the faces as they are first reached; their values are read at the end.
   std::vector<std::uint32_t>& queue = stack_;
-  std::vector<std::uint32_t>& reached = faces_;
   queue.clear();
-  reached.clear();
   marks[start_face] = {0.0, generation, generation};
   queue.push_back(start_face);
-  reached.push_back(start_face);
+  entries_.emplace_back(start_face, 0.0);
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const std::uint32_t f = queue[head];
     marks[f].queued = 0;
@@ -229,7 +228,7 @@ const std::vector<std::pair<std::uint32_t, double>>& NeighborhoodQuery::entry_ra
       if (!seen) {
         mg = {enter, generation, generation};
         queue.push_back(g);
-        reached.push_back(g);
+        entries_.emplace_back(g, enter);
       } else if (enter < mg.best) {
         mg.best = enter;
         if (mg.queued != generation) {
@@ -239,8 +238,7 @@ const std::vector<std::pair<std::uint32_t, double>>& NeighborhoodQuery::entry_ra
       }
     }
   }
-  entries_.reserve(reached.size());
-  for (const std::uint32_t g : reached) entries_.emplace_back(g, marks[g].best);
+  for (auto& [g, enter] : entries_) enter = marks[g].best;
   return entries_;
 }
 

@@ -83,98 +83,96 @@ MisplacedPairs count_misplaced_pairs(const TriangleMesh& mesh, const std::vector
   tbb::enumerable_thread_specific<Scratch> scratch([&] {
     return Scratch{NeighborhoodQuery(mesh, adjacency), {}};
   });
-  std::vector<char> is_adjacent(candidates.size(), 0);
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, candidates.size(), 1),
-      [&](const tbb::blocked_range<std::size_t>& range) {
-        Scratch& local = scratch.local();
-        const auto faces_of = [&](std::uint32_t s) -> const std::vector<std::uint32_t>& {
-          auto it = local.reach.find(s);
-          if (it == local.reach.end()) {
-            std::vector<std::uint32_t> f = local.query.faces_within(pos[s], samples[s].face, beta);
-            std::sort(f.begin(), f.end());
-            it = local.reach.emplace(s, std::move(f)).first;
-          }
-          return it->second;
-        };
-        for (std::size_t ci = range.begin(); ci != range.end(); ++ci) {
-          const std::uint32_t p = candidates[ci].first;  // plain names: lambdas below capture them
-          const std::uint32_t q = candidates[ci].second;
-          const std::vector<std::uint32_t>& fp = faces_of(p);  // std::map: references stay valid
-          const std::vector<std::uint32_t>& fq = faces_of(q);
-          std::vector<std::uint32_t> shared;
-          std::set_intersection(fp.begin(), fp.end(), fq.begin(), fq.end(), std::back_inserter(shared));
-          if (shared.empty()) continue;
-          // Other samples that may own points of the shared faces.
-          std::vector<std::uint32_t> others;
-          if (scan) {
-            const auto cp = cell(pos[p]);
-            const auto key = [](long v) { return static_cast<std::uint64_t>(v) & 0x1fffffULL; };
-            for (std::uint32_t t = 0; t < pos.size(); ++t) {
-              if (t == p || t == q) continue;
-              const auto ct = cell(pos[t]);
-              // Same cells as the grid's (its keys wrap at 21 bits per axis).
-              bool near = true;
-              for (int k = 0; k < 3 && near; ++k) {
-                const std::uint64_t d = (key(ct[k]) - key(cp[k])) & 0x1fffffULL;
-                near = d <= 1 || d == 0x1fffffULL;
-              }
-              if (near) others.push_back(t);
-            }
-          } else {
-            grid->for_each_near(pos[p], [&](std::uint32_t t) {
-              if (t != p && t != q) others.push_back(t);
-            });
-          }
-          std::sort(others.begin(), others.end());
-          bool adjacent = false;
-          for (std::uint32_t f : shared) {
-            const auto v = mesh.vertices(Face(f));
-            const std::array<Vec3, 3> c = {mesh.position(v[0]), mesh.position(v[1]), mesh.position(v[2])};
-            // Bisector plane of p and q cut with the triangle: a segment [a, b].
-            const Vec3 n = pos[q] - pos[p];
-            const Vec3 m = (pos[p] + pos[q]) * 0.5;
-            std::array<Vec3, 3> hits{};
-            int n_hits = 0;
-            for (int e = 0; e < 3 && n_hits < 3; ++e) {
-              const Vec3& x = c[e];
-              const Vec3& y = c[(e + 1) % 3];
-              const double dx = dot(x - m, n);
-              const double dy = dot(y - m, n);
-              if ((dx <= 0.0 && dy > 0.0) || (dx > 0.0 && dy <= 0.0))
-                hits[n_hits++] = x + (y - x) * (dx / (dx - dy));
-            }
-            if (n_hits < 2) continue;
-            double lo = 0.0;
-            double hi = 1.0;
-            // Only points inside N_beta(p) (hence of q too, on the bisector) can be owned by p.
-            {
-              const Vec3 d = hits[1] - hits[0];
-              const Vec3 w = hits[0] - pos[p];
-              const double qa = squared_norm(d);
-              const double qb = 2.0 * dot(d, w);
-              const double qc = squared_norm(w) - beta * beta;
-              const double disc = qb * qb - 4.0 * qa * qc;
-              if (qa <= 0.0 || disc <= 0.0) continue;
-              const double root = std::sqrt(disc);
-              lo = std::max(lo, (-qb - root) / (2.0 * qa));
-              hi = std::min(hi, (-qb + root) / (2.0 * qa));
-              if (lo > hi) continue;
-            }
-            for (std::uint32_t t : others) {
-              const std::vector<std::uint32_t>& ft = faces_of(t);
-              if (!std::binary_search(ft.begin(), ft.end(), f)) continue;
-              clip_to_halfspace(hits[0], hits[1], pos[p], pos[t], lo, hi);
-              if (lo > hi) break;
-            }
-            if (lo <= hi) {
-              adjacent = true;
-              break;
-            }
-          }
-          is_adjacent[ci] = adjacent ? 1 : 0;
+  // The sorted faces of N_beta(s), flooded once per thread.
+  const auto faces_of = [&](Scratch& local, std::uint32_t s) -> const std::vector<std::uint32_t>& {
+    auto it = local.reach.find(s);
+    if (it == local.reach.end()) {
+      std::vector<std::uint32_t> f = local.query.faces_within(pos[s], samples[s].face, beta);
+      std::sort(f.begin(), f.end());
+      it = local.reach.emplace(s, std::move(f)).first;
+    }
+    return it->second;  // std::map: references stay valid
+  };
+  const auto adjacent = [&](Scratch& local, std::uint32_t p, std::uint32_t q) {
+    const std::vector<std::uint32_t>& fp = faces_of(local, p);
+    const std::vector<std::uint32_t>& fq = faces_of(local, q);
+    std::vector<std::uint32_t> shared;
+    std::set_intersection(fp.begin(), fp.end(), fq.begin(), fq.end(), std::back_inserter(shared));
+    if (shared.empty()) return false;
+    // Other samples that may own points of the shared faces.
+    std::vector<std::uint32_t> others;
+    if (scan) {
+      const auto cp = cell(pos[p]);
+      const auto key = [](long v) { return static_cast<std::uint64_t>(v) & 0x1fffffULL; };
+      for (std::uint32_t t = 0; t < pos.size(); ++t) {
+        if (t == p || t == q) continue;
+        const auto ct = cell(pos[t]);
+        // Same cells as the grid's (its keys wrap at 21 bits per axis).
+        bool near = true;
+        for (int k = 0; k < 3 && near; ++k) {
+          const std::uint64_t d = (key(ct[k]) - key(cp[k])) & 0x1fffffULL;
+          near = d <= 1 || d == 0x1fffffULL;
         }
+        if (near) others.push_back(t);
+      }
+    } else {
+      grid->for_each_near(pos[p], [&](std::uint32_t t) {
+        if (t != p && t != q) others.push_back(t);
       });
+    }
+    std::sort(others.begin(), others.end());
+    for (std::uint32_t f : shared) {
+      const auto v = mesh.vertices(Face(f));
+      const std::array<Vec3, 3> c = {mesh.position(v[0]), mesh.position(v[1]), mesh.position(v[2])};
+      // Bisector plane of p and q cut with the triangle: a segment [a, b].
+      const Vec3 n = pos[q] - pos[p];
+      const Vec3 m = (pos[p] + pos[q]) * 0.5;
+      std::array<Vec3, 3> hits{};
+      int n_hits = 0;
+      for (int e = 0; e < 3 && n_hits < 3; ++e) {
+        const Vec3& x = c[e];
+        const Vec3& y = c[(e + 1) % 3];
+        const double dx = dot(x - m, n);
+        const double dy = dot(y - m, n);
+        if ((dx <= 0.0 && dy > 0.0) || (dx > 0.0 && dy <= 0.0)) {
+          hits[n_hits++] = x + (y - x) * (dx / (dx - dy));
+        }
+      }
+      if (n_hits < 2) continue;
+      double lo = 0.0;
+      double hi = 1.0;
+      // Only points inside N_beta(p) (hence of q too, on the bisector) can be owned by p.
+      {
+        const Vec3 d = hits[1] - hits[0];
+        const Vec3 w = hits[0] - pos[p];
+        const double qa = squared_norm(d);
+        const double qb = 2.0 * dot(d, w);
+        const double qc = squared_norm(w) - beta * beta;
+        const double disc = qb * qb - 4.0 * qa * qc;
+        if (qa <= 0.0 || disc <= 0.0) continue;
+        const double root = std::sqrt(disc);
+        lo = std::max(lo, (-qb - root) / (2.0 * qa));
+        hi = std::min(hi, (-qb + root) / (2.0 * qa));
+        if (lo > hi) continue;
+      }
+      for (std::uint32_t t : others) {
+        const std::vector<std::uint32_t>& ft = faces_of(local, t);
+        if (!std::binary_search(ft.begin(), ft.end(), f)) continue;
+        clip_to_halfspace(hits[0], hits[1], pos[p], pos[t], lo, hi);
+        if (lo > hi) break;
+      }
+      if (lo <= hi) return true;
+    }
+    return false;
+  };
+  std::vector<char> is_adjacent(candidates.size(), 0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, candidates.size(), 1),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      Scratch& local = scratch.local();
+                      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                        is_adjacent[i] = adjacent(local, candidates[i].first, candidates[i].second) ? 1 : 0;
+                      }
+                    });
   out.misplaced = static_cast<std::size_t>(std::count(is_adjacent.begin(), is_adjacent.end(), 1));
   return out;
 }

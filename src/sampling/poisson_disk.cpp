@@ -1091,7 +1091,7 @@ class ClosePairs {
                       double alpha) {
     const double alpha2 = alpha * alpha;
     const auto end = static_cast<std::uint32_t>(positions.size());
-    std::erase_if(pairs_, [&](const std::pair<std::uint32_t, std::uint32_t>& p) {
+    std::erase_if(pairs_, [&](const Pairs::value_type& p) {
       return !(squared_distance(positions[p.first], positions[p.second]) < alpha2);
     });
     // The new samples' pairs, found in parallel by fixed chunks (the pairs are sorted below).
@@ -1099,7 +1099,7 @@ class ClosePairs {
     const std::uint32_t n_chunks = (end - begin + chunk - 1) / chunk;
     found_.resize(std::max<std::size_t>(found_.size(), n_chunks));
     tbb::parallel_for(std::uint32_t{0}, n_chunks, [&](std::uint32_t c) {
-      std::vector<std::pair<std::uint32_t, std::uint32_t>>& out = found_[c];
+      Pairs& out = found_[c];
       out.clear();
       for (std::uint32_t j = begin + c * chunk; j < std::min(end, begin + (c + 1) * chunk); ++j) {
         const Vec3& pj = positions[j];
@@ -1114,8 +1114,8 @@ class ClosePairs {
   }
 
  private:
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_;
-  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> found_;
+  Pairs pairs_;
+  std::vector<Pairs> found_;
 };
 
 }  // namespace
