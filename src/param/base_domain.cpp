@@ -239,7 +239,35 @@ std::size_t untangle(const FrontCharts& charts, const InputTopology& in, std::ve
       }
       if (!mapped) continue;
       const std::uint32_t w = charts.common_vertex(faces);
-      if (w == BaseLocation::none) continue;
+      if (w == BaseLocation::none) {
+        // No chart holds the ring, so no point of one can be tried. On the front reached,
+        // where a triangle without a chart is bad, v is tried next to each neighbour's image
+        // instead (a quarter and half of the way from it to its face's centre, and at the
+        // centre), which puts v's triangles with that neighbour in one face.
+        if (!count_no_chart) continue;
+        const BaseLocation old = loc[v];
+        std::size_t best_bad = before;
+        BaseLocation best_loc = old;
+        for (std::uint32_t n : in.ring[v]) {
+          const BaseLocation ln = loc[n];
+          for (const double t : {0.25, 0.5, 1.0}) {
+            loc[v] = {ln.face, (1.0 - t) * ln.u + t / 3.0, (1.0 - t) * ln.v + t / 3.0};
+            const std::size_t now = bad_around(v);
+            if (now < best_bad) {
+              best_bad = now;
+              best_loc = loc[v];
+            }
+            if (best_bad == 0) break;
+          }
+          if (best_bad == 0) break;
+        }
+        loc[v] = best_loc;
+        if (best_bad < before) {
+          ++moves;
+          moved(v, old);
+        }
+        continue;
+      }
       Vec2 mean;
       ring_q.clear();
       for (std::uint32_t n : in.ring[v]) {

@@ -247,11 +247,12 @@ void expect_reached_front(const test::MtFixture& f, std::span<const std::uint8_t
 
 // On the heap: the graph points into the fixture's MT.
 std::unique_ptr<test::MtFixture> data_mt(const char* file, const std::string& path, std::optional<double> radius,
-                                         long long genus) {
+                                         long long genus, std::uint64_t seed = 1) {
   auto f = std::make_unique<test::MtFixture>();
   f->name = file;
   f->mesh = load_closed_surface(path).mesh;
   SamplingOptions opt;
+  opt.seed = seed;
   if (radius) opt.finest_radius = *radius;
   f->sampling = sample_hierarchy(f->mesh, opt);
   f->mt = build_mt(f->mesh, f->sampling).mt;
@@ -329,3 +330,18 @@ INSTANTIATE_TEST_SUITE_P(Meshes, ParamDrainData,
                            std::string n = std::get<0>(param_info.param);
                            return n.substr(0, n.find('.'));
                          });
+
+// Kitten's MT with seed 4: after the replay and the MAPS fix, one input vertex's ring lies in
+// front faces that share no vertex (no chart holds it), so the fix could not move it and one
+// input triangle had no chart. The last fix now also tries such a vertex next to each
+// neighbour's image, and the drain map is bijective (it was not before that move).
+TEST(ParamDrainSeed, KittenWithSeed4IsBijectiveAfterTheLastFix) {
+  HPDSMT_REQUIRE_DATA(path, "kitten.off");
+  const auto fixture = data_mt("kitten.off", path, std::nullopt, 1, 4);
+  const test::MtFixture& f = *fixture;
+  const std::vector<std::uint8_t> drain = drain_front(*f.graph);
+  BijectivityReport b;
+  (void)check_param(f, drain, {}, "kitten.off seed 4 drain", true, 0.0, &b);
+  EXPECT_EQ(b.no_common_vertex, 0u);
+  EXPECT_EQ(b.folded, 0u);
+}
