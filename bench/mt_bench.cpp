@@ -30,6 +30,8 @@
 //       check is untimed; a capped run then gets an explicit radius, so sample_hierarchy skips
 //       its own lfs estimate (lfs_s = 0), exactly as `hpdsmt build --finest-radius R` would.
 //   --mt_timeout=S  wall-clock limit per child in seconds (default 1800).
+//   --mt_void_filling=fragments|exact  the sampler's void filling (SamplingOptions::void_filling,
+//       default fragments).
 #include <benchmark/benchmark.h>
 
 #if defined(__GLIBC__)
@@ -77,6 +79,7 @@ using namespace hpdsmt;
 // -- options ------------------------------------------------------------------------------
 
 std::size_t g_max_finest_samples = 200000;
+VoidFilling g_void_filling = VoidFilling::fragments;
 double g_timeout_s = 1800.0;
 
 // -- cases --------------------------------------------------------------------------------
@@ -328,7 +331,8 @@ void hpdsmt_child(const MeshCase& c, Reporter& out) {
   const TriangleMesh mesh = load_case(c);
   out.set("input_triangles", mesh.n_faces());
   SamplingOptions sampling_options;  // ratio 0.95, seed 1, budget 20 x vertices
-  BuildOptions build_options;        // shape bound on, two sqrt3 steps
+  sampling_options.void_filling = g_void_filling;
+  BuildOptions build_options;  // shape bound on, two sqrt3 steps
   if (g_max_finest_samples > 0) {
     // Untimed: would the default finest radius exceed the cap?
     const double lfs_min = estimate_local_feature_size(mesh).min;
@@ -574,6 +578,13 @@ bool parse_own_flags(int& argc, char** argv) {
         std::fprintf(stderr, "mt_bench: --mt_timeout must be > 0\n");
         return false;
       }
+    } else if (const char* f = value_of("--mt_void_filling")) {
+      const std::string name = f;
+      if (name != "fragments" && name != "exact") {
+        std::fprintf(stderr, "mt_bench: --mt_void_filling must be fragments or exact\n");
+        return false;
+      }
+      g_void_filling = name == "exact" ? VoidFilling::exact : VoidFilling::fragments;
     } else if (arg.rfind("--mt_", 0) == 0) {
       std::fprintf(stderr, "mt_bench: unknown flag %s\n", argv[i]);
       return false;
@@ -593,6 +604,7 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::AddCustomContext("mt_max_finest_samples", std::to_string(g_max_finest_samples));
   benchmark::AddCustomContext("mt_timeout_s", std::to_string(g_timeout_s));
+  benchmark::AddCustomContext("mt_void_filling", g_void_filling == VoidFilling::exact ? "exact" : "fragments");
   benchmark::AddCustomContext("data_dir", data_dir().string());
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -97,10 +97,11 @@ bool load(benchmark::State& state, const MeshCase& c, TriangleMesh& mesh) {
 // grades level 1 with beta = +inf, i.e. over all pairs of its samples, which took 157 s and
 // 1.1 GB for 7.8k samples on bunny00 (r = 4 r_h) and ran out of memory at 2 r_h. The finest
 // level's own time (finest_level_s) is reported instead.
-void BM_Hierarchy(benchmark::State& state, MeshCase c) {
+void BM_Hierarchy(benchmark::State& state, MeshCase c, VoidFilling filling) {
   TriangleMesh mesh;
   if (!load(state, c, mesh)) return;
   SamplingOptions options;  // ratio 0.95, seed 1, budget 20 x vertices
+  options.void_filling = filling;
   if (c.target_samples != 0) options.finest_radius = finest_radius_for(mesh, c);
   reset_peak_rss();
   const double rss_start = status_mb("VmRSS");
@@ -200,8 +201,22 @@ void BM_EuclideanDartThrowing(benchmark::State& state, MeshCase c) {
   state.counters["rss_start_mb"] = rss_start;
 }
 
-BENCHMARK_CAPTURE(BM_Hierarchy, bunny00, kBunny)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Hierarchy, igea, kIgea)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Hierarchy, bunny00, kBunny, VoidFilling::fragments)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Hierarchy, bunny00_exact_voids, kBunny, VoidFilling::exact)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Hierarchy, igea, kIgea, VoidFilling::fragments)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Hierarchy, igea_exact_voids, kIgea, VoidFilling::exact)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_EuclideanDartThrowing, bunny00, kBunny)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(5)

@@ -57,6 +57,7 @@ int run_build(BuildArgs& args) {
   meta["options"] = {{"ratio", args.sampling.ratio},
                      {"finest_radius", args.sampling.finest_radius},
                      {"seed", args.sampling.seed},
+                     {"void_filling", void_filling_name(args.sampling.void_filling)},
                      {"enforce_shape_bound", args.build.enforce_shape_bound},
                      {"dense_steps", args.build.dense_subdivisions},
                      {"refinement_levels", args.build.refinement_levels},
@@ -179,6 +180,7 @@ Runner add_build_command(CLI::App& app) {
       ->default_val(0.0)
       ->check(non_negative_number());
   sub->add_option("--seed", args->sampling.seed, "Random seed")->default_val(1);
+  add_void_filling_option(*sub, args->sampling.void_filling);
   sub->add_option("--dense-steps", args->build.dense_subdivisions,
                   "sqrt3 steps from T_0 to the dense mesh (2 as in the paper; 4 resolves the Voronoi cells "
                   "better: smaller drain, about 10x slower)")

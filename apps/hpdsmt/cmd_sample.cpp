@@ -81,6 +81,7 @@ int run_sample(SampleArgs& args) {
                     {"seed", args.options.seed},
                     {"sample_budget", args.options.sample_budget},
                     {"force", args.options.force},
+                    {"void_filling", void_filling_name(args.options.void_filling)},
                     {"fill_holes", args.fill_holes}};
     if (args.fill_holes) j["hole_filling"] = hole_filling_json(surface.holes);
     j["samples"] = r.samples.size();
@@ -169,6 +170,7 @@ Runner add_sample_command(CLI::App& app) {
       ->default_val(20.0)
       ->check(positive_number());
   sub->add_flag("--force", args->options.force, "Sample even over the budget");
+  add_void_filling_option(*sub, args->options.void_filling);
   add_fill_holes_flag(*sub, args->fill_holes);
   sub->add_flag("--json", args->json, "Print a JSON report on stdout");
   sub->add_flag("-q,--quiet", args->quiet, "No progress bar");

@@ -6,12 +6,14 @@
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "commands.h"
 #include "hpdsmt/mesh/exceptions.h"
 #include "hpdsmt/mesh/hole_filling.h"
+#include "hpdsmt/sampling/poisson_disk.h"
 #include "hpdsmt/util/hash.h"
 #include "hpdsmt/version.h"
 
@@ -49,6 +51,20 @@ CLI::Validator number_check(bool zero_allowed) {
 
 CLI::Validator positive_number() { return number_check(false); }
 CLI::Validator non_negative_number() { return number_check(true); }
+
+void add_void_filling_option(CLI::App& command, VoidFilling& value) {
+  const std::map<std::string, VoidFilling> names = {{"fragments", VoidFilling::fragments},
+                                                    {"exact", VoidFilling::exact}};
+  command
+      .add_option("--void-filling", value,
+                  "How each level finds its uncovered area for the darts: fragments (split the uncovered "
+                  "faces 1-to-4; the default) or exact (the exact uncovered pieces of each face: faster, "
+                  "other samples with the same properties; docs/sampling.md)")
+      ->transform(CLI::CheckedTransformer(names, CLI::ignore_case))
+      ->default_str("fragments");
+}
+
+const char* void_filling_name(VoidFilling value) { return value == VoidFilling::exact ? "exact" : "fragments"; }
 
 void add_fill_holes_flag(CLI::App& command, bool& flag) {
   command.add_flag(

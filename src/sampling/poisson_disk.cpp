@@ -23,6 +23,7 @@
 #include "hpdsmt/sampling/local_feature_size.h"
 #include "hpdsmt/sampling/localized_neighborhood.h"
 #include "hpdsmt/sampling/misplaced_pairs.h"
+#include "hpdsmt/sampling/uncovered_pieces.h"
 #include "hpdsmt/util/random.h"
 #include "sampling/point_grid.h"
 
@@ -207,17 +208,191 @@ class LevelSampler {
     std::vector<Fragment>& next = buffers_.next;
     std::vector<Refined>& refined = buffers_.refined;
     std::vector<Dart>& darts = buffers_.darts;
-    std::vector<std::uint32_t>& batch = buffers_.batch;
-    std::vector<std::uint32_t>& dependent = buffers_.dependent;
-    std::vector<Vec3>& batch_points = buffers_.batch_points;
     // Darts per flood batch: about 16k faces of speculative flooding, and at least one
     // per thread (a flood wasted on a dart that an earlier one of the batch rejects then
     // costs a thread that would wait anyway). The batches do not change the result.
     const double faces_per_flood =
         std::max(1.0, 3.14159 * flood_limit * flood_limit / (total_area_ / static_cast<double>(nf)));
     const double threads = tbb::this_task_arena::max_concurrency();
-    const auto flood_batch =
+    flood_batch_ =
         static_cast<std::size_t>(std::clamp(16384.0 / faces_per_flood, std::min(threads, 256.0), 256.0));
+    // With VoidFilling::exact, void filling first on exact voids: an uncovered face's part
+    // outside the balls is held by the convex hull of its corners (see find_voids), and the
+    // darts go into those polygons, area-weighted. A face left with uncovered corners but no
+    // polygon is certified by covered(); one it does not certify, or whose polygons take
+    // darts but no sample for a few rounds while its list stays the same (a region no sample
+    // can take, where N_r is not symmetric), goes on to the fragment refinement below, which
+    // settles it (and does all the work with VoidFilling::fragments).
+    if (options_.void_filling == VoidFilling::exact) {
+      std::vector<Void>& voids = buffers_.voids;
+      std::vector<Fragment>& fallback = buffers_.fallback;
+      std::vector<VoidRound>& parts = buffers_.void_parts;
+      constexpr std::size_t void_chunk = 256;
+      // Turns the fragments of the face tests (whole faces, uncovered) into voids.
+      {
+        const std::size_t n_chunks = (fragments.size() + void_chunk - 1) / void_chunk;
+        parts.resize(std::max(parts.size(), n_chunks));
+        tbb::parallel_for(std::size_t{0}, n_chunks, [&](std::size_t c) {
+          VoidRound& out = parts[c];
+          out.clear();
+          for (std::size_t i = c * void_chunk; i < std::min(fragments.size(), (c + 1) * void_chunk); ++i) {
+            const Fragment& frag = fragments[i];
+            // (covered() found the face uncovered: a disagreement goes to the refinement.)
+            if (find_voids(frag.face, disks_[frag.face], out.kept) != VoidSearch::found) out.fallback.push_back(frag);
+          }
+        });
+        voids.clear();
+        fallback.clear();
+        std::size_t n_voids = 0;
+        for (std::size_t c = 0; c < n_chunks; ++c) n_voids += parts[c].kept.size();
+        voids.reserve(n_voids);
+        for (std::size_t c = 0; c < n_chunks; ++c) {
+          voids.insert(voids.end(), parts[c].kept.begin(), parts[c].kept.end());
+          fallback.insert(fallback.end(), parts[c].fallback.begin(), parts[c].fallback.end());
+        }
+      }
+      std::vector<Void>& next_voids = buffers_.next_voids;
+      for (std::size_t round = 0; !voids.empty(); ++round) {
+        if (round == kMaxVoidRounds) {
+          // Never seen: the fragment refinement takes over.
+          for (std::size_t i = 0; i < voids.size(); ++i) {
+            if (i == 0 || voids[i - 1].face != voids[i].face) {
+              fallback.push_back({voids[i].face, 0, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}});
+            }
+          }
+          break;
+        }
+        cumulative.resize(voids.size());
+        double total = 0.0;
+        for (std::size_t i = 0; i < voids.size(); ++i) {
+          total += voids[i].area;
+          cumulative[i] = total;
+        }
+        darts.resize(total > 0.0 ? voids.size() : 0);
+        for (Dart& dart : darts) {
+          dart.pick = rng.uniform() * total;
+          double r1 = rng.uniform();
+          double r2 = rng.uniform();
+          if (r1 + r2 > 1.0) {
+            r1 = 1.0 - r1;
+            r2 = 1.0 - r2;
+          }
+          dart.r1 = r1;
+          dart.r2 = r2;
+        }
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, darts.size(), 1024),
+                          [&](const tbb::blocked_range<std::size_t>& range) {
+                            for (std::size_t k = range.begin(); k < range.end(); ++k) {
+                              Dart& dart = darts[k];
+                              const std::size_t i = std::min<std::size_t>(
+                                  std::upper_bound(cumulative.begin(), cumulative.end(), dart.pick) -
+                                      cumulative.begin(),
+                                  voids.size() - 1);
+                              const double rest = dart.pick - (i > 0 ? cumulative[i - 1] : 0.0);
+                              dart.where = void_point(voids[i], rest, dart.r1, dart.r2);
+                              dart.target = static_cast<std::uint32_t>(i);
+                            }
+                          });
+        try_darts(darts, level, info);
+        ++info.rounds;
+        info.fragments += voids.size();
+        // The voids whose face's list changed are found anew; the others are kept.
+        std::vector<char>& hit = buffers_.hit;
+        hit.assign(voids.size(), 0);
+        for (const Dart& dart : darts) hit[dart.target] = 1;
+        const std::size_t n_chunks = (voids.size() + void_chunk - 1) / void_chunk;
+        parts.resize(std::max(parts.size(), n_chunks));
+        tbb::parallel_for(std::size_t{0}, n_chunks, [&](std::size_t c) {
+          VoidRound& out = parts[c];
+          out.clear();
+          for (std::size_t i = c * void_chunk; i < std::min(voids.size(), (c + 1) * void_chunk); ++i) {
+            // A face's voids are consecutive: the first one stands for them all.
+            const Void& old = voids[i];
+            if (i > 0 && voids[i - 1].face == old.face) continue;
+            std::size_t end_of_face = i + 1;
+            while (end_of_face < voids.size() && voids[end_of_face].face == old.face) ++end_of_face;
+            const std::vector<Ball>& balls = disks_[old.face];
+            Fragment whole{old.face, 0, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
+            const bool partial =
+                std::any_of(voids.begin() + static_cast<std::ptrdiff_t>(i),
+                            voids.begin() + static_cast<std::ptrdiff_t>(end_of_face), [](const Void& v) { return v.partial; });
+            if (balls.size() == old.checked) {
+              // Unchanged: idle one more round if a dart went there (and was not taken).
+              const bool tried = std::any_of(hit.begin() + static_cast<std::ptrdiff_t>(i),
+                                             hit.begin() + static_cast<std::ptrdiff_t>(end_of_face),
+                                             [](char h) { return h != 0; });
+              if (!tried || old.idle + 1 < kIdleRounds) {
+                for (std::size_t k = i; k < end_of_face; ++k) {
+                  out.kept.push_back(voids[k]);
+                  if (tried) ++out.kept.back().idle;
+                }
+              } else if (partial) {
+                out.fallback.push_back(whole);
+              } else {
+                // Refined from the triangles of the polygons' fans, which hold the face's
+                // uncovered part, at the depth where the blocked test applies.
+                for (std::size_t k = i; k < end_of_face; ++k) {
+                  const Void& item = voids[k];
+                  for (std::uint32_t t = 1; t + 1 < item.n; ++t) {
+                    out.fallback.push_back({item.face,
+                                            2,
+                                            {item.u[0], item.u[t], item.u[t + 1]},
+                                            {item.v[0], item.v[t], item.v[t + 1]}});
+                  }
+                }
+              }
+              continue;
+            }
+            // Most changes are settled without a new search: a void whose polygon lies in
+            // one new ball is gone, one that no new ball meets is as it was.
+            bool search = false;
+            const std::size_t first_kept = out.kept.size();
+            for (std::size_t k = i; k < end_of_face && !search; ++k) {
+              switch (void_change(voids[k], balls)) {
+                case VoidChange::gone:
+                  break;
+                case VoidChange::none:
+                  out.kept.push_back(voids[k]);
+                  out.kept.back().checked = static_cast<std::uint32_t>(balls.size());
+                  out.kept.back().idle = 0;
+                  break;
+                case VoidChange::some:
+                  search = true;
+                  break;
+              }
+            }
+            if (!search) {
+              // A face left without voids whose search left out a piece is certified.
+              if (out.kept.size() == first_kept && partial && !covered(whole, balls)) {
+                whole.checked = static_cast<std::uint32_t>(balls.size());
+                out.fallback.push_back(whole);
+              }
+              continue;
+            }
+            out.kept.resize(first_kept);
+            if (find_voids(old.face, balls, out.kept) == VoidSearch::degenerate && !covered(whole, balls)) {
+              whole.checked = static_cast<std::uint32_t>(balls.size());
+              out.fallback.push_back(whole);
+            }
+          }
+        });
+        next_voids.clear();
+        std::size_t n_next = 0;
+        for (std::size_t c = 0; c < n_chunks; ++c) n_next += parts[c].kept.size();
+        next_voids.reserve(n_next);
+        for (std::size_t c = 0; c < n_chunks; ++c) {
+          next_voids.insert(next_voids.end(), parts[c].kept.begin(), parts[c].kept.end());
+          fallback.insert(fallback.end(), parts[c].fallback.begin(), parts[c].fallback.end());
+        }
+        voids.swap(next_voids);
+        report_progress(options_.progress, "sampling",
+                        (static_cast<double>(level - 1) + 0.5) / static_cast<double>(n_levels));
+      }
+      // The fragments refined below, in the mesh's face order.
+      std::stable_sort(fallback.begin(), fallback.end(),
+                [&](const Fragment& x, const Fragment& y) { return order_[x.face] < order_[y.face]; });
+      fragments.swap(fallback);
+    }
     while (!fragments.empty()) {
       // Dart throwing, area-weighted over the remaining fragments.
       cumulative.resize(fragments.size());
@@ -292,71 +467,16 @@ class LevelSampler {
                             dart.where.v = frag.v[0] + dart.r1 * (frag.v[1] - frag.v[0]) +
                                            dart.r2 * (frag.v[2] - frag.v[0]);
                           }
-                          for (std::size_t k = range.begin(); k < range.end(); ++k) {
-                            if (k + 16 < range.end()) __builtin_prefetch(&disks_[darts[k + 16].where.face]);
-                            if (k + 8 < range.end()) prefetch_face(darts[k + 8].where.face);
-                            darts[k].rejected = in_some_ball(darts[k].where);
-                          }
                         });
-      // ... and the others tried in order, in batches whose floods run in parallel ahead
-      // (a flood depends on the mesh only). A batch takes the next darts that are in no
-      // ball now; its size keeps the speculative flood work small when the floods are large.
-      // (A dart not rejected before the round can only be in the balls of the round's
-      // samples, and one taken into a batch only in those of the samples added since.)
-      const auto round_first = static_cast<std::uint32_t>(samples_.size());
-      for (std::size_t k = 0; k < darts.size();) {
-        batch.clear();
-        dependent.clear();
-        const auto batch_first = static_cast<std::uint32_t>(samples_.size());
-        std::size_t j = k;
-        batch_points.clear();
-        for (; j < darts.size() && batch.size() < flood_batch && dependent.size() < flood_batch; ++j) {
-          if (!darts[j].rejected && !in_some_ball(darts[j].where, round_first)) {
-            // A dart closer than r to an earlier candidate of the batch depends on whether
-            // that one is taken (it is then nearly always in its ball): it is tried in its
-            // turn, flooding only if it is still free. The others are no closer than r to any
-            // earlier candidate, so none of those changes their tests: they flood ahead.
-            const SurfacePoint& w = darts[j].where;
-            const Vec3 q = point(w.face, w.u, w.v);
-            if (std::any_of(batch_points.begin(), batch_points.end(),
-                            [&](const Vec3& x) { return squared_distance(x, q) < radius2_; })) {
-              dependent.push_back(static_cast<std::uint32_t>(j));
-            } else {
-              batch.push_back(static_cast<std::uint32_t>(j));
-            }
-            batch_points.push_back(q);
-          }
-        }
-        flood_batch_of(darts, batch);
-        for (std::size_t b = 0, e = 0; k < j; ++k) {
-          ++info.darts;
-          if (b < batch.size() && batch[b] == k) {
-            if (!try_insert(darts[k].where, floods_[b], held_[b] != 0, batch_first, level, info)) {
-              ++info.rejected_darts;
-            }
-            ++b;
-          } else if (e < dependent.size() && dependent[e] == k) {
-            ++e;
-            const SurfacePoint& w = darts[k].where;
-            if (in_some_ball(w, batch_first)) {
-              ++info.rejected_darts;
-              continue;
-            }
-            const Vec3 q = point(w.face, w.u, w.v);
-            const auto& reach = queries_.local().entry_radii(q, w.face, flood_limit_);
-            if (!try_insert(w, reach, holds_sample(q, reach), batch_first, level, info)) {
-              ++info.rejected_darts;
-            }
-          } else {
-            ++info.rejected_darts;
-          }
-        }
-      }
+      try_darts(darts, level, info);
       // Void refinement: drop covered fragments, split the others. No sample is added
       // meanwhile, so the fragments are refined in parallel by fixed chunks kept in order.
       ++info.rounds;
       info.fragments += fragments.size();
-      constexpr std::size_t frag_chunk = 512;
+      // (Small chunks when there are few fragments: those left to the refinement by the
+      // void filling are mostly blocked ones, whose tests flood far. The chunks are
+      // concatenated in order, so their size does not change the result.)
+      const std::size_t frag_chunk = std::clamp<std::size_t>(fragments.size() / 16, 1, 512);
       const std::size_t n_frag_chunks = (fragments.size() + frag_chunk - 1) / frag_chunk;
       refined.resize(std::max(refined.size(), n_frag_chunks));
       tbb::parallel_for(std::size_t{0}, n_frag_chunks, [&](std::size_t c) {
@@ -406,8 +526,233 @@ class LevelSampler {
     double pick;  // in [0, total area of the small fragments)
     double r1, r2;
     SurfacePoint where;
+    std::uint32_t target;  // the void it went to, in the exact void filling
     bool rejected;
   };
+
+  // A face's uncovered part, held by a convex polygon of the face (its corners by their
+  // barycentric (u, v)), with the polygon's area.
+  static constexpr std::size_t max_void_vertices = 12;
+  // Rounds in which a void's face takes darts but no sample (its list unchanged) before it is
+  // refined instead.
+  static constexpr std::uint32_t kIdleRounds = 3;
+  // Rounds of the exact void filling in a level at most.
+  static constexpr std::size_t kMaxVoidRounds = 256;
+  struct Void {
+    std::uint32_t face = 0;
+    std::uint32_t checked = 0;  // size of the face's list of balls when the polygon was found
+    std::uint32_t idle = 0;     // rounds since
+    std::uint32_t n = 0;        // polygon corners
+    bool partial = false;       // the face may have an uncovered piece held by no void
+    double area = 0.0;
+    std::array<double, max_void_vertices> u{};
+    std::array<double, max_void_vertices> v{};
+  };
+  struct VoidRound {
+    std::vector<Void> kept;
+    std::vector<Fragment> fallback;
+    void clear() {
+      kept.clear();
+      fallback.clear();
+    }
+  };
+  enum class VoidChange { none, gone, some };
+  // What the balls added to a face's list since a void was found do to it: nothing (none of
+  // them meets its polygon), away (one holds the polygon's corners, and so the polygon), or
+  // something else.
+  [[nodiscard]] VoidChange void_change(const Void& item, std::span<const Ball> balls) const {
+    std::array<Vec3, max_void_vertices> corners;
+    Vec3 mid{};
+    for (std::uint32_t k = 0; k < item.n; ++k) {
+      corners[k] = point(item.face, item.u[k], item.v[k]);
+      mid += corners[k];
+    }
+    mid *= 1.0 / static_cast<double>(item.n);
+    double big_r2 = 0.0;
+    for (std::uint32_t k = 0; k < item.n; ++k) big_r2 = std::max(big_r2, squared_distance(mid, corners[k]));
+    const double reach = (radius_ + std::sqrt(big_r2)) * (1.0 + 1e-9);
+    bool touched = false;
+    for (std::size_t b = item.checked; b < balls.size(); ++b) {
+      const Ball& ball = balls[b];
+      if (!(ball.enter < radius_)) continue;
+      if (!(squared_distance(ball.p, mid) < reach * reach)) continue;
+      touched = true;
+      bool all = true;
+      for (std::uint32_t k = 0; k < item.n && all; ++k) all = squared_distance(ball.p, corners[k]) < radius2_;
+      if (all) return VoidChange::gone;
+    }
+    return touched ? VoidChange::some : VoidChange::none;
+  }
+
+  // What find_voids found: voids, none (the face is covered), or uncovered points without
+  // area (the caller certifies the face with covered()).
+  enum class VoidSearch { found, covered, degenerate };
+  // The uncovered part of face f, the face minus the balls of its list (a ball meets the
+  // face's plane in a disc, and N_r(s) holds the whole disc ∩ face when it enters the face),
+  // as voids appended to `out`: the polygons of UncoveredPieces, a polygon of more than
+  // max_void_vertices corners replaced by the whole face.
+  VoidSearch find_voids(std::uint32_t f, std::span<const Ball> balls, std::vector<Void>& out) const {
+    const FaceGeometry& g = geometry_[f];
+    const double lab = norm(g.ab);
+    const Vec3 e1 = g.ab * (1.0 / lab);
+    const Vec3 normal = normalized(cross(g.ab, g.ac));
+    const Vec3 e2 = cross(normal, e1);
+    // The face in its plane: (0, 0), (lab, 0), (cx, cy).
+    const double cx = dot(g.ac, e1);
+    const double cy = dot(g.ac, e2);
+    const double mx = (lab + cx) / 3.0;
+    const double my = cy / 3.0;
+    const double big_r = std::sqrt(std::max({mx * mx + my * my, (mx - lab) * (mx - lab) + my * my,
+                                             (mx - cx) * (mx - cx) + (my - cy) * (my - cy)}));
+    thread_local std::vector<PlaneDisc> discs;
+    thread_local UncoveredPieces pieces;
+    discs.clear();
+    for (const Ball& ball : balls) {
+      if (!(ball.enter < radius_)) continue;
+      const Vec3 d = ball.p - g.a;
+      const double h = dot(d, normal);
+      const double r2 = radius2_ - h * h;
+      if (!(r2 > 0.0)) continue;
+      const double x = dot(d, e1);
+      const double y = dot(d, e2);
+      // Only the discs that may meet the face.
+      const double reach = std::sqrt(r2) + big_r;
+      if (!((x - mx) * (x - mx) + (y - my) * (y - my) < reach * reach * (1.0 + 1e-9))) continue;
+      discs.push_back({x, y, r2});
+    }
+    Void item;
+    item.face = f;
+    item.checked = static_cast<std::uint32_t>(balls.size());
+    if (discs.empty()) {
+      // No ball meets the face (level 1): it is its own void.
+      item.n = 3;
+      item.u[1] = 1.0;
+      item.v[2] = 1.0;
+      item.area = g.area;
+      out.push_back(item);
+      return VoidSearch::found;
+    }
+    switch (pieces.find(lab, cx, cy, discs)) {
+      case UncoveredResult::covered:
+        return VoidSearch::covered;
+      case UncoveredResult::degenerate:
+        return VoidSearch::degenerate;
+      case UncoveredResult::pieces:
+        break;
+    }
+    item.partial = pieces.dropped() > 0;
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+      const auto polygon = pieces.polygon(k);
+      if (polygon.size() > max_void_vertices) {
+        // A polygon of many corners: the whole face holds it too.
+        item.n = 3;
+        item.u = {0.0, 1.0, 0.0};
+        item.v = {0.0, 0.0, 1.0};
+        item.area = g.area;
+      } else {
+        item.n = static_cast<std::uint32_t>(polygon.size());
+        for (std::size_t i = 0; i < polygon.size(); ++i) {
+          item.u[i] = polygon[i][0];
+          item.v[i] = polygon[i][1];
+        }
+        item.area = pieces.twice_area(k) * g.area;
+      }
+      out.push_back(item);
+    }
+    return VoidSearch::found;
+  }
+
+  // The point of a void's polygon at `rest` in [0, area) of a fan of triangles from its first
+  // corner, placed in that triangle by (r1, r2), r1 + r2 <= 1.
+  [[nodiscard]] SurfacePoint void_point(const Void& item, double rest, double r1, double r2) const {
+    const double target = rest / item.area;  // a share of the polygon
+    double twice_area = 0.0;
+    std::array<double, max_void_vertices> cumulative{};
+    for (std::uint32_t i = 1; i + 1 < item.n; ++i) {
+      twice_area += (item.u[i] - item.u[0]) * (item.v[i + 1] - item.v[0]) -
+                    (item.v[i] - item.v[0]) * (item.u[i + 1] - item.u[0]);
+      cumulative[i] = twice_area;
+    }
+    std::uint32_t t = 1;
+    while (t + 2 < item.n && !(target * twice_area < cumulative[t])) ++t;
+    SurfacePoint where;
+    where.face = item.face;
+    where.u = item.u[0] + r1 * (item.u[t] - item.u[0]) + r2 * (item.u[t + 1] - item.u[0]);
+    where.v = item.v[0] + r1 * (item.v[t] - item.v[0]) + r2 * (item.v[t + 1] - item.v[0]);
+    return where;
+  }
+
+  // Tries the placed darts of a round: those landing in a ball registered before the round
+  // are rejected in parallel (the balls only grow, so the sequential pass would reject them
+  // too), ...
+  void try_darts(std::vector<Dart>& darts, std::uint32_t level, SamplingLevel& info) {
+    std::vector<std::uint32_t>& batch = buffers_.batch;
+    std::vector<std::uint32_t>& dependent = buffers_.dependent;
+    std::vector<Vec3>& batch_points = buffers_.batch_points;
+    const std::size_t flood_batch = flood_batch_;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, darts.size(), 1024),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t k = range.begin(); k < range.end(); ++k) {
+                          if (k + 16 < range.end()) __builtin_prefetch(&disks_[darts[k + 16].where.face]);
+                          if (k + 8 < range.end()) prefetch_face(darts[k + 8].where.face);
+                          darts[k].rejected = in_some_ball(darts[k].where);
+                        }
+                      });
+    // ... and the others tried in order, in batches whose floods run in parallel ahead
+    // (a flood depends on the mesh only). A batch takes the next darts that are in no
+    // ball now; its size keeps the speculative flood work small when the floods are large.
+    // (A dart not rejected before the round can only be in the balls of the round's
+    // samples, and one taken into a batch only in those of the samples added since.)
+    const auto round_first = static_cast<std::uint32_t>(samples_.size());
+    for (std::size_t k = 0; k < darts.size();) {
+      batch.clear();
+      dependent.clear();
+      const auto batch_first = static_cast<std::uint32_t>(samples_.size());
+      std::size_t j = k;
+      batch_points.clear();
+      for (; j < darts.size() && batch.size() < flood_batch && dependent.size() < flood_batch; ++j) {
+        if (!darts[j].rejected && !in_some_ball(darts[j].where, round_first)) {
+          // A dart closer than r to an earlier candidate of the batch depends on whether
+          // that one is taken (it is then nearly always in its ball): it is tried in its
+          // turn, flooding only if it is still free. The others are no closer than r to any
+          // earlier candidate, so none of those changes their tests: they flood ahead.
+          const SurfacePoint& w = darts[j].where;
+          const Vec3 q = point(w.face, w.u, w.v);
+          if (std::any_of(batch_points.begin(), batch_points.end(),
+                          [&](const Vec3& x) { return squared_distance(x, q) < radius2_; })) {
+            dependent.push_back(static_cast<std::uint32_t>(j));
+          } else {
+            batch.push_back(static_cast<std::uint32_t>(j));
+          }
+          batch_points.push_back(q);
+        }
+      }
+      flood_batch_of(darts, batch);
+      for (std::size_t b = 0, e = 0; k < j; ++k) {
+        ++info.darts;
+        if (b < batch.size() && batch[b] == k) {
+          if (!try_insert(darts[k].where, floods_[b], held_[b] != 0, batch_first, level, info)) {
+            ++info.rejected_darts;
+          }
+          ++b;
+        } else if (e < dependent.size() && dependent[e] == k) {
+          ++e;
+          const SurfacePoint& w = darts[k].where;
+          if (in_some_ball(w, batch_first)) {
+            ++info.rejected_darts;
+            continue;
+          }
+          const Vec3 q = point(w.face, w.u, w.v);
+          const auto& reach = queries_.local().entry_radii(q, w.face, flood_limit_);
+          if (!try_insert(w, reach, holds_sample(q, reach), batch_first, level, info)) {
+            ++info.rejected_darts;
+          }
+        } else {
+          ++info.rejected_darts;
+        }
+      }
+    }
+  }
 
   // The entry radii up to the flood limit of the darts batch[b] into floods_[b].
   template <class Darts>
@@ -907,6 +1252,11 @@ class LevelSampler {
     std::vector<std::uint32_t> batch;      // the darts of a batch that flood ahead
     std::vector<std::uint32_t> dependent;  // the others, tried in their turn
     std::vector<Vec3> batch_points;
+    std::vector<Void> voids;
+    std::vector<Void> next_voids;
+    std::vector<Fragment> fallback;
+    std::vector<VoidRound> void_parts;
+    std::vector<char> hit;  // per void of a round: a dart went there
   };
 
   const TriangleMesh& mesh_;
@@ -935,6 +1285,7 @@ class LevelSampler {
   double radius2_ = 0.0;
   double flood_limit_ = 0.0;
   double blocked_cover_ = 0.0;
+  std::size_t flood_batch_ = 1;  // darts per flood batch, for the level
 };
 
 // A grading conflict: the inflating neighbourhood of `keeper` reaches `victim` (or the

@@ -2,6 +2,8 @@
 // Property tests of the hierarchical localized restricted Poisson disk sampling.
 #include "hpdsmt/sampling/poisson_disk.h"
 
+#include <array>
+
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -350,17 +352,123 @@ TEST(PoissonDisk, MisplacedPairsOnlyAcrossThinParts) {
       EXPECT_EQ(l.misplaced_pairs, 0u);
     }
   }
-  // A plate thinner than r: samples face each other across it; those near the rim share the
-  // rim between their Voronoi regions, and are misplaced; those far inside are not adjacent.
+  // A plate thinner than r: samples face each other across it; those near the rim may share
+  // the rim between their Voronoi regions, and are misplaced; those far inside are not
+  // adjacent. Whether a sampling has such a pair near the rim is chance (about half of the
+  // seeds do, with either void filling), so eight seeds are sampled with each.
   {
+    const TriangleMesh mesh = TriangleMesh::from_soup(box({1.0, 1.0, 0.04}, 0.05));
+    for (const VoidFilling filling : {VoidFilling::fragments, VoidFilling::exact}) {
+      std::size_t misplaced = 0;
+      for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+        SamplingOptions opt;
+        opt.finest_radius = 0.1;
+        opt.coarsest_radius = 0.1;
+        opt.seed = seed;
+        opt.void_filling = filling;
+        const SamplingResult r = sample_hierarchy(mesh, opt);
+        const SamplingLevel& l = r.levels.back();
+        EXPECT_GT(l.close_pairs, 10u) << "seed " << seed;
+        EXPECT_LT(l.misplaced_pairs, l.close_pairs) << "seed " << seed;
+        misplaced += l.misplaced_pairs;
+      }
+      EXPECT_GT(misplaced, 0u);
+    }
+  }
+}
+
+// The exact void filling (VoidFilling::exact): other samples, the same properties.
+TEST(PoissonDiskExactVoids, SphereTorusAndThinPlateHaveAllProperties) {
+  {
+    const TriangleMesh mesh = TriangleMesh::from_soup(icosphere(3));
+    SamplingOptions opt;
+    opt.finest_radius = 0.25;
+    opt.coarsest_samples = 6;
+    opt.ratio = 0.9;
+    opt.seed = 3;
+    opt.void_filling = VoidFilling::exact;
+    const SamplingResult r = sample_hierarchy(mesh, opt);
+    EXPECT_GE(r.levels.size(), 5u);
+    check_hierarchy(mesh, r, 20000, 3);
+    for (const SamplingLevel& l : r.levels) {
+      EXPECT_EQ(l.covering_radius, l.radius) << "level " << l.level;  // symmetric neighbourhoods
+      EXPECT_EQ(l.blocked_fragments, 0u);
+    }
+  }
+  {
+    const TriangleMesh mesh = TriangleMesh::from_soup(torus(2.0, 0.7, 48, 24));
+    SamplingOptions opt;
+    opt.finest_radius = 0.3;
+    opt.seed = 11;
+    opt.void_filling = VoidFilling::exact;
+    check_hierarchy(mesh, sample_hierarchy(mesh, opt), 20000, 2);
+  }
+  {
+    // Samples face each other across the 0.04-thick wall, and the points near the rim that
+    // no sample can take are covered at the certified radius.
     const TriangleMesh mesh = TriangleMesh::from_soup(box({1.0, 1.0, 0.04}, 0.05));
     SamplingOptions opt;
     opt.finest_radius = 0.1;
     opt.coarsest_radius = 0.1;
+    opt.seed = 2;
+    opt.void_filling = VoidFilling::exact;
     const SamplingResult r = sample_hierarchy(mesh, opt);
-    const SamplingLevel& l = r.levels.back();
-    EXPECT_GT(l.close_pairs, 10u);
-    EXPECT_GT(l.misplaced_pairs, 0u);
-    EXPECT_LT(l.misplaced_pairs, l.close_pairs);
+    ASSERT_EQ(r.levels.size(), 1u);
+    const auto pts = where_of(r.samples, r.samples.size());
+    const ConflictCheck conflicts = check_conflict_free(mesh, pts, 0.1);
+    EXPECT_EQ(conflicts.violations, 0u);
+    EXPECT_GT(conflicts.euclidean_closer, 10u);
+    const double cover = r.levels[0].covering_radius;
+    EXPECT_LT(cover, 0.15);
+    EXPECT_EQ(check_coverage(mesh, pts, cover, dense_test_points(mesh, 20000, 1)).uncovered, 0u);
+  }
+}
+
+TEST(PoissonDiskExactVoids, SharedMeshesFromTheLocalFeatureSize) {
+  for (const char* file : {"kitten.off", "elephant.off", "fertility.off"}) {
+    HPDSMT_REQUIRE_DATA(path, file);
+    const LoadedSurface surface = load_closed_surface(path);
+    SamplingOptions opt;
+    opt.seed = 17;
+    opt.void_filling = VoidFilling::exact;
+    const SamplingResult r = sample_hierarchy(surface.mesh, opt);
+    EXPECT_DOUBLE_EQ(r.finest_radius, r.lfs_min) << file;
+    check_hierarchy(surface.mesh, r, 30000, 1);
+  }
+}
+
+TEST(PoissonDiskExactVoids, DeterministicAndIndependentOfTheThreadCount) {
+  HPDSMT_REQUIRE_DATA(path, "kitten.off");
+  const TriangleMesh mesh = load_closed_surface(path).mesh;
+  SamplingOptions opt;
+  opt.void_filling = VoidFilling::exact;
+  const SamplingResult many = sample_hierarchy(mesh, opt);
+  const SamplingResult again = sample_hierarchy(mesh, opt);
+  SamplingResult one;
+  {
+    const tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
+    one = sample_hierarchy(mesh, opt);
+  }
+  // Not the fragment method's samples.
+  const SamplingResult fragments = sample_hierarchy(mesh);
+  EXPECT_FALSE(fragments.samples.size() == many.samples.size() &&
+               fragments.samples.back().position == many.samples.back().position);
+  for (const SamplingResult* other : std::array<const SamplingResult*, 2>{&one, &again}) {
+    ASSERT_EQ(other->samples.size(), many.samples.size());
+    for (std::size_t i = 0; i < many.samples.size(); ++i) {
+      const Sample& a = other->samples[i];
+      const Sample& b = many.samples[i];
+      ASSERT_EQ(a.where.face, b.where.face) << "sample " << i;
+      EXPECT_EQ(a.where.u, b.where.u);
+      EXPECT_EQ(a.where.v, b.where.v);
+      EXPECT_EQ(a.alpha, b.alpha);
+      EXPECT_EQ(a.beta, b.beta);
+    }
+    ASSERT_EQ(other->levels.size(), many.levels.size());
+    for (std::size_t w = 0; w < many.levels.size(); ++w) {
+      EXPECT_EQ(other->levels[w].darts, many.levels[w].darts);
+      EXPECT_EQ(other->levels[w].covering_radius, many.levels[w].covering_radius);
+      EXPECT_EQ(other->levels[w].blocked_fragments, many.levels[w].blocked_fragments);
+    }
   }
 }

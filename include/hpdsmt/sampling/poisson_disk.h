@@ -22,6 +22,12 @@
 
 namespace hpdsmt {
 
+/// How a level's uncovered area is found for the darts (docs/sampling.md, "Void filling").
+enum class VoidFilling {
+  fragments,  ///< split the uncovered faces 1-to-4 until the fragments are covered (default)
+  exact       ///< the exact uncovered pieces of each face (hulls of their corners), then fragments
+};
+
 struct SamplingOptions {
   /// Radius ratio c = r_{w+1} / r_w between consecutive levels, in (0, 1).
   double ratio = 0.95;
@@ -40,6 +46,9 @@ struct SamplingOptions {
   /// Subdivision depth of the uncovered triangle fragments before a fragment is declared
   /// unresolved (reported; 0 expected).
   int max_fragment_depth = 24;
+  /// The void filling; both give a maximal sampling with the same properties, not the same
+  /// samples. `exact` is faster (about a fifth for bunny00's hierarchy).
+  VoidFilling void_filling = VoidFilling::fragments;
   /// Count the misplaced pairs of every level (§4.1; a diagnostic, not needed to sample).
   bool count_misplaced_pairs = true;
   ProgressCallback progress;
