@@ -223,7 +223,9 @@ class LevelSampler {
     // darts but no sample for a few rounds while its list stays the same (a region no sample
     // can take, where N_r is not symmetric), goes on to the fragment refinement below, which
     // settles it (and does all the work with VoidFilling::fragments).
-    if (options_.void_filling == VoidFilling::exact) {
+    // (Level 1 has no balls: its faces are whole voids already, and the fragments are those,
+    // without a void list over the whole mesh.)
+    if (options_.void_filling == VoidFilling::exact && level > 1) {
       std::vector<Void>& voids = buffers_.voids;
       std::vector<Fragment>& fallback = buffers_.fallback;
       std::vector<VoidRound>& parts = buffers_.void_parts;
