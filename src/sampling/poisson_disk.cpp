@@ -240,7 +240,9 @@ class LevelSampler {
           for (std::size_t i = c * void_chunk; i < std::min(fragments.size(), (c + 1) * void_chunk); ++i) {
             const Fragment& frag = fragments[i];
             // (covered() found the face uncovered: a disagreement goes to the refinement.)
-            if (find_voids(frag.face, disks_[frag.face], out.kept) != VoidSearch::found) out.fallback.push_back(frag);
+            if (find_voids(frag.face, disks_[frag.face], out.kept) != VoidSearch::found) {
+              out.fallback.push_back(frag);
+            }
           }
         });
         voids.clear();
@@ -315,9 +317,9 @@ class LevelSampler {
             while (end_of_face < voids.size() && voids[end_of_face].face == old.face) ++end_of_face;
             const std::vector<Ball>& balls = disks_[old.face];
             Fragment whole{old.face, 0, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
-            const bool partial =
-                std::any_of(voids.begin() + static_cast<std::ptrdiff_t>(i),
-                            voids.begin() + static_cast<std::ptrdiff_t>(end_of_face), [](const Void& v) { return v.partial; });
+            const bool partial = std::any_of(voids.begin() + static_cast<std::ptrdiff_t>(i),
+                                             voids.begin() + static_cast<std::ptrdiff_t>(end_of_face),
+                                             [](const Void& v) { return v.partial; });
             if (balls.size() == old.checked) {
               // Unchanged: idle one more round if a dart went there (and was not taken).
               const bool tried = std::any_of(hit.begin() + static_cast<std::ptrdiff_t>(i),

@@ -120,7 +120,8 @@ TEST(UncoveredPieces, PolygonsHoldEveryUncoveredPointOfRandomConfigurations) {
                                                   << ") is uncovered";
       bool held = false;
       for (std::size_t k = 0; k < pieces.size() && !held; ++k) held = in_polygon(pieces.polygon(k), u, v);
-      ASSERT_TRUE(held) << "configuration " << config << ": uncovered (" << u << ", " << v << ") in no polygon";
+      ASSERT_TRUE(held) << "configuration " << config << ": uncovered (" << u << ", " << v
+                        << ") in no polygon";
     }
   }
   // The configurations exercise every case.
