@@ -180,7 +180,7 @@ class LevelSampler {
           if (i + 4 < end && !disks_[faces[i + 4]].empty()) __builtin_prefetch(disks_[faces[i + 4]].data());
           std::erase_if(disks_[f], stale);
           // Due: its bound is at or above this radius (due_level), so it is tested.
-          Fragment frag{f, 0, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
+          Fragment frag = whole_face(f);
           double bound = kInf;
           if (covered(frag, disks_[f], &bound)) {
             bound_[f] = bound;
@@ -245,15 +245,8 @@ class LevelSampler {
             }
           }
         });
-        voids.clear();
         fallback.clear();
-        std::size_t n_voids = 0;
-        for (std::size_t c = 0; c < n_chunks; ++c) n_voids += parts[c].kept.size();
-        voids.reserve(n_voids);
-        for (std::size_t c = 0; c < n_chunks; ++c) {
-          voids.insert(voids.end(), parts[c].kept.begin(), parts[c].kept.end());
-          fallback.insert(fallback.end(), parts[c].fallback.begin(), parts[c].fallback.end());
-        }
+        merge_parts(std::span(parts).first(n_chunks), voids, fallback);
       }
       std::vector<Void>& next_voids = buffers_.next_voids;
       for (std::size_t round = 0; !voids.empty(); ++round) {
@@ -261,7 +254,7 @@ class LevelSampler {
           // Never seen: the fragment refinement takes over.
           for (std::size_t i = 0; i < voids.size(); ++i) {
             if (i == 0 || voids[i - 1].face != voids[i].face) {
-              fallback.push_back({voids[i].face, 0, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}});
+              fallback.push_back(whole_face(voids[i].face));
             }
           }
           break;
@@ -272,18 +265,7 @@ class LevelSampler {
           total += voids[i].area;
           cumulative[i] = total;
         }
-        darts.resize(total > 0.0 ? voids.size() : 0);
-        for (Dart& dart : darts) {
-          dart.pick = rng.uniform() * total;
-          double r1 = rng.uniform();
-          double r2 = rng.uniform();
-          if (r1 + r2 > 1.0) {
-            r1 = 1.0 - r1;
-            r2 = 1.0 - r2;
-          }
-          dart.r1 = r1;
-          dart.r2 = r2;
-        }
+        draw_darts(total > 0.0 ? voids.size() : 0, total, rng, darts);
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, darts.size(), 1024),
                           [&](const tbb::blocked_range<std::size_t>& range) {
                             for (std::size_t k = range.begin(); k < range.end(); ++k) {
@@ -316,7 +298,7 @@ class LevelSampler {
             std::size_t end_of_face = i + 1;
             while (end_of_face < voids.size() && voids[end_of_face].face == old.face) ++end_of_face;
             const std::vector<Ball>& balls = disks_[old.face];
-            Fragment whole{old.face, 0, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}};
+            Fragment whole = whole_face(old.face);
             const bool partial = std::any_of(voids.begin() + static_cast<std::ptrdiff_t>(i),
                                              voids.begin() + static_cast<std::ptrdiff_t>(end_of_face),
                                              [](const Void& v) { return v.partial; });
@@ -380,14 +362,7 @@ class LevelSampler {
             }
           }
         });
-        next_voids.clear();
-        std::size_t n_next = 0;
-        for (std::size_t c = 0; c < n_chunks; ++c) n_next += parts[c].kept.size();
-        next_voids.reserve(n_next);
-        for (std::size_t c = 0; c < n_chunks; ++c) {
-          next_voids.insert(next_voids.end(), parts[c].kept.begin(), parts[c].kept.end());
-          fallback.insert(fallback.end(), parts[c].fallback.begin(), parts[c].fallback.end());
-        }
+        merge_parts(std::span(parts).first(n_chunks), next_voids, fallback);
         voids.swap(next_voids);
         report_progress(options_.progress, "sampling",
                         (static_cast<double>(level - 1) + 0.5) / static_cast<double>(n_levels));
@@ -425,18 +400,7 @@ class LevelSampler {
       const std::size_t n_darts = total > 0.0 ? dart_fragments : 0;
       // The darts of the round, drawn in order (three numbers each, whatever happens to
       // them), ...
-      darts.resize(n_darts);
-      for (Dart& dart : darts) {
-        dart.pick = rng.uniform() * total;
-        double r1 = rng.uniform();
-        double r2 = rng.uniform();
-        if (r1 + r2 > 1.0) {
-          r1 = 1.0 - r1;
-          r2 = 1.0 - r2;
-        }
-        dart.r1 = r1;
-        dart.r2 = r2;
-      }
+      draw_darts(n_darts, total, rng, darts);
       // ... placed, and those landing in a ball registered before the round rejected, in
       // parallel (the balls only grow, so the sequential pass would reject them too), ...
       // The fragment of a dart is the first whose cumulative area exceeds its pick (as
@@ -534,6 +498,26 @@ class LevelSampler {
     bool rejected;
   };
 
+  // The darts of a round: n of them, three numbers each, drawn in order whatever happens to
+  // them: a pick in [0, total) of the cumulative areas and (r1, r2) with r1 + r2 <= 1.
+  static void draw_darts(std::size_t n, double total, Random& rng, std::vector<Dart>& darts) {
+    darts.resize(n);
+    for (Dart& dart : darts) {
+      dart.pick = rng.uniform() * total;
+      double r1 = rng.uniform();
+      double r2 = rng.uniform();
+      if (r1 + r2 > 1.0) {
+        r1 = 1.0 - r1;
+        r2 = 1.0 - r2;
+      }
+      dart.r1 = r1;
+      dart.r2 = r2;
+    }
+  }
+
+  // The fragment of a whole face.
+  static Fragment whole_face(std::uint32_t f) { return {f, 0, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}}; }
+
   // A face's uncovered part, held by a convex polygon of the face (its corners by their
   // barycentric (u, v)), with the polygon's area.
   static constexpr std::size_t max_void_vertices = 12;
@@ -560,6 +544,20 @@ class LevelSampler {
       fallback.clear();
     }
   };
+
+  // The chunks' voids into `voids` (replaced) and their fragments after `fallback`, in order.
+  static void merge_parts(std::span<const VoidRound> parts, std::vector<Void>& voids,
+                          std::vector<Fragment>& fallback) {
+    std::size_t n = 0;
+    for (const VoidRound& part : parts) n += part.kept.size();
+    voids.clear();
+    voids.reserve(n);
+    for (const VoidRound& part : parts) {
+      voids.insert(voids.end(), part.kept.begin(), part.kept.end());
+      fallback.insert(fallback.end(), part.fallback.begin(), part.fallback.end());
+    }
+  }
+
   enum class VoidChange { none, gone, some };
   // What the balls added to a face's list since a void was found do to it: nothing (none of
   // them meets its polygon), away (one holds the polygon's corners, and so the polygon), or
@@ -627,15 +625,6 @@ class LevelSampler {
     Void item;
     item.face = f;
     item.checked = static_cast<std::uint32_t>(balls.size());
-    if (discs.empty()) {
-      // No ball meets the face (level 1): it is its own void.
-      item.n = 3;
-      item.u[1] = 1.0;
-      item.v[2] = 1.0;
-      item.area = g.area;
-      out.push_back(item);
-      return VoidSearch::found;
-    }
     switch (pieces.find(lab, cx, cy, discs)) {
       case UncoveredResult::covered:
         return VoidSearch::covered;
