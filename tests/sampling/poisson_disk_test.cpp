@@ -21,6 +21,9 @@ using namespace hpdsmt;
 
 namespace {
 
+// A plate 0.04 thick, where localized and Euclidean neighbourhoods of radius 0.1 differ.
+TriangleMesh thin_plate() { return TriangleMesh::from_soup(box({1.0, 1.0, 0.04}, 0.05)); }
+
 std::vector<SurfacePoint> where_of(const std::vector<Sample>& samples, std::size_t count) {
   std::vector<SurfacePoint> out;
   for (std::size_t i = 0; i < count; ++i) out.push_back(samples[i].where);
@@ -108,7 +111,7 @@ TEST(LocalizedNeighborhood, OnASphereItIsTheEuclideanCap) {
 TEST(LocalizedNeighborhood, ThinWallSeparatesTheTwoSides) {
   // A 1 x 1 x 0.04 plate: from the middle of the top face, a ball of radius 0.1 reaches the
   // bottom face in space but not through the surface.
-  const TriangleMesh mesh = TriangleMesh::from_soup(box({1.0, 1.0, 0.04}, 0.05));
+  const TriangleMesh mesh = thin_plate();
   NeighborhoodQuery query(mesh);
   std::uint32_t top = 0;
   double best = std::numeric_limits<double>::infinity();
@@ -143,7 +146,7 @@ TEST(LocalizedNeighborhood, ThinWallSeparatesTheTwoSides) {
 // kept below the limit. min and max round nothing, so the values must agree bit for bit, as
 // must entry_radius() (a Dijkstra-like flood to one face).
 TEST(LocalizedNeighborhood, EntryRadiiAreTheBottleneckDistances) {
-  const std::vector<TriangleMesh> meshes = {TriangleMesh::from_soup(box({1.0, 1.0, 0.04}, 0.05)),
+  const std::vector<TriangleMesh> meshes = {thin_plate(),
                                             TriangleMesh::from_soup(double_torus(3, 10)),
                                             TriangleMesh::from_soup(torus(1.0, 0.2, 40, 12))};
   for (const TriangleMesh& mesh : meshes) {
@@ -221,25 +224,30 @@ TEST(PoissonDisk, TorusHierarchyHasAllProperties) {
   check_hierarchy(mesh, r, 20000, 2);
 }
 
+// The finest level (radius 0.1) of a sampling of the plate 0.04 thick of thin_plate_sampling:
+// a Euclidean Poisson disk sampler could never put two samples facing each other across the
+// wall; the localized one must. Near the rim no sample can take some points (their own
+// neighbourhood wraps round the rim onto a sample); they are covered at the certified radius,
+// a little above r.
+void check_thin_plate(const TriangleMesh& mesh, const SamplingResult& r) {
+  const auto pts = where_of(r.samples, r.samples.size());
+  const ConflictCheck conflicts = check_conflict_free(mesh, pts, 0.1);
+  EXPECT_EQ(conflicts.violations, 0u);
+  EXPECT_GT(conflicts.euclidean_closer, 10u);
+  const double cover = r.levels.back().covering_radius;
+  EXPECT_LT(cover, 0.15);
+  EXPECT_EQ(check_coverage(mesh, pts, cover, dense_test_points(mesh, 20000, 1)).uncovered, 0u);
+}
+
 TEST(PoissonDisk, ThinPlateUsesLocalizedNeighbourhoods) {
-  // Radius 0.1 over a plate 0.04 thick: a Euclidean Poisson disk sampler could never put two
-  // samples facing each other across the wall; the localized one must.
-  const TriangleMesh mesh = TriangleMesh::from_soup(box({1.0, 1.0, 0.04}, 0.05));
+  const TriangleMesh mesh = thin_plate();
   SamplingOptions opt;
   opt.finest_radius = 0.1;
   opt.coarsest_radius = 0.1;
   opt.seed = 2;
   const SamplingResult r = sample_hierarchy(mesh, opt);
   ASSERT_EQ(r.levels.size(), 1u);
-  const auto pts = where_of(r.samples, r.samples.size());
-  const ConflictCheck conflicts = check_conflict_free(mesh, pts, 0.1);
-  EXPECT_EQ(conflicts.violations, 0u);
-  EXPECT_GT(conflicts.euclidean_closer, 10u);
-  // Near the rim no sample can take some points (their own neighbourhood wraps round the
-  // rim onto a sample); they are covered at the certified radius, a little above r.
-  const double cover = r.levels[0].covering_radius;
-  EXPECT_LT(cover, 0.15);
-  EXPECT_EQ(check_coverage(mesh, pts, cover, dense_test_points(mesh, 20000, 1)).uncovered, 0u);
+  check_thin_plate(mesh, r);
 }
 
 TEST(PoissonDisk, SmoothShapesNeedNoLargerCoveringRadius) {
@@ -355,15 +363,16 @@ TEST(PoissonDisk, MisplacedPairsOnlyAcrossThinParts) {
   // A plate thinner than r: samples face each other across it; those near the rim may share
   // the rim between their Voronoi regions, and are misplaced; those far inside are not
   // adjacent. Whether a sampling has such a pair near the rim is chance (about half of the
-  // seeds do, with either void filling), so eight seeds are sampled with each.
+  // seeds do, with either void filling), so eight seeds are sampled with each. (With exact
+  // voids two levels: level 1 is always filled by the fragments.)
   {
-    const TriangleMesh mesh = TriangleMesh::from_soup(box({1.0, 1.0, 0.04}, 0.05));
+    const TriangleMesh mesh = thin_plate();
     for (const VoidFilling filling : {VoidFilling::fragments, VoidFilling::exact}) {
       std::size_t misplaced = 0;
       for (std::uint64_t seed = 1; seed <= 8; ++seed) {
         SamplingOptions opt;
         opt.finest_radius = 0.1;
-        opt.coarsest_radius = 0.1;
+        opt.coarsest_radius = filling == VoidFilling::exact ? 0.1 / 0.95 : 0.1;
         opt.seed = seed;
         opt.void_filling = filling;
         const SamplingResult r = sample_hierarchy(mesh, opt);
@@ -404,23 +413,17 @@ TEST(PoissonDiskExactVoids, SphereTorusAndThinPlateHaveAllProperties) {
     check_hierarchy(mesh, sample_hierarchy(mesh, opt), 20000, 2);
   }
   {
-    // Samples face each other across the 0.04-thick wall, and the points near the rim that
-    // no sample can take are covered at the certified radius.
-    const TriangleMesh mesh = TriangleMesh::from_soup(box({1.0, 1.0, 0.04}, 0.05));
+    // Two levels: level 1 is filled by the fragments (no balls yet), level 2 by exact voids,
+    // where the rim's points that no sample can take are.
+    const TriangleMesh mesh = thin_plate();
     SamplingOptions opt;
     opt.finest_radius = 0.1;
-    opt.coarsest_radius = 0.1;
+    opt.coarsest_radius = 0.1 / 0.95;
     opt.seed = 2;
     opt.void_filling = VoidFilling::exact;
     const SamplingResult r = sample_hierarchy(mesh, opt);
-    ASSERT_EQ(r.levels.size(), 1u);
-    const auto pts = where_of(r.samples, r.samples.size());
-    const ConflictCheck conflicts = check_conflict_free(mesh, pts, 0.1);
-    EXPECT_EQ(conflicts.violations, 0u);
-    EXPECT_GT(conflicts.euclidean_closer, 10u);
-    const double cover = r.levels[0].covering_radius;
-    EXPECT_LT(cover, 0.15);
-    EXPECT_EQ(check_coverage(mesh, pts, cover, dense_test_points(mesh, 20000, 1)).uncovered, 0u);
+    ASSERT_EQ(r.levels.size(), 2u);
+    check_thin_plate(mesh, r);
   }
 }
 

@@ -18,6 +18,18 @@ struct Triangle {
   [[nodiscard]] std::array<double, 2> at(double u, double v) const { return {u * a + v * bx, v * by}; }
 };
 
+// A uniform random point of the triangle, in (u, v).
+std::array<double, 2> random_uv(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double u = unit(rng);
+  double v = unit(rng);
+  if (u + v > 1.0) {
+    u = 1.0 - u;
+    v = 1.0 - v;
+  }
+  return {u, v};
+}
+
 bool in_some_disc(const std::vector<PlaneDisc>& discs, double x, double y) {
   for (const PlaneDisc& d : discs) {
     if ((x - d.x) * (x - d.x) + (y - d.y) * (y - d.y) < d.r2) return true;
@@ -78,12 +90,7 @@ TEST(UncoveredPieces, PolygonsHoldEveryUncoveredPointOfRandomConfigurations) {
     std::vector<PlaneDisc> discs;
     const int n = 1 + static_cast<int>(unit(rng) * 12.0);
     for (int i = 0; i < n; ++i) {
-      double u = unit(rng);
-      double v = unit(rng);
-      if (u + v > 1.0) {
-        u = 1.0 - u;
-        v = 1.0 - v;
-      }
+      const auto [u, v] = random_uv(rng);
       const auto c = t.at(u, v);
       const double rho = r * (0.6 + 0.4 * unit(rng));
       discs.push_back({c[0] + (unit(rng) - 0.5) * r, c[1] + (unit(rng) - 0.5) * r, rho * rho});
@@ -107,12 +114,7 @@ TEST(UncoveredPieces, PolygonsHoldEveryUncoveredPointOfRandomConfigurations) {
     }
     // Every uncovered point of the triangle is in some polygon.
     for (int s = 0; s < 3000; ++s) {
-      double u = unit(rng);
-      double v = unit(rng);
-      if (u + v > 1.0) {
-        u = 1.0 - u;
-        v = 1.0 - v;
-      }
+      const auto [u, v] = random_uv(rng);
       const auto p = t.at(u, v);
       if (in_some_disc(discs, p[0], p[1])) continue;
       ++uncovered_points;
