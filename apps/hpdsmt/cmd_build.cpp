@@ -64,6 +64,7 @@ int run_build(BuildArgs& args) {
                      {"recovery_rounds", args.build.topology_recovery_rounds},
                      {"root_repair_rounds", args.build.root_repair_rounds},
                      {"conflicts_stay_in_clustering", args.build.conflicts_stay_in_clustering},
+                     {"retry_kept", args.build.retry_kept},
                      {"fill_holes", args.fill_holes}};
   if (args.fill_holes) meta["hole_filling"] = hole_filling_json(surface.holes);
   meta["initial_mesh"] = s.initial_from_clustering ? "LRDC of the dense clustering (D_h)" : "restricted Delaunay";
@@ -78,6 +79,7 @@ int run_build(BuildArgs& args) {
                          {"dropped_samples", s.root_dropped_samples},
                          {"outside_bounds_after", s.root_outside_bounds_after}};
   meta["removed"] = s.removed;
+  meta["removed_on_retry"] = s.removed_on_retry;
   meta["kept"] = {{"mismatch", s.kept_mismatch},
                   {"not_disk", s.kept_not_disk},
                   {"topology", s.kept_topology},
@@ -136,9 +138,10 @@ int run_build(BuildArgs& args) {
   }
   print_hole_filling(surface.holes);
   // Algorithm 1 tries every sample but the first (w = h down to 2).
-  std::printf("%zu samples in %zu levels (r %.6g .. %.6g); removed %zu, kept %zu besides the first sample "
-              "(mismatch %zu, not a disk %zu, topology %zu, shape %zu)\n",
+  std::printf("%zu samples in %zu levels (r %.6g .. %.6g); removed %zu (%zu on a retry), kept %zu besides "
+              "the first sample (mismatch %zu, not a disk %zu, topology %zu, shape %zu)\n",
               s.samples, sampling.levels.size(), sampling.coarsest_radius, sampling.finest_radius, s.removed,
+              s.removed_on_retry,
               s.kept_mismatch + s.kept_not_disk + s.kept_topology + s.kept_shape, s.kept_mismatch, s.kept_not_disk,
               s.kept_topology, s.kept_shape);
   if (s.root_outside_bounds_before > 0) {
@@ -205,6 +208,9 @@ Runner add_build_command(CLI::App& app) {
   sub->add_flag("!--conflicts-leave-clustering", args->build.conflicts_stay_in_clustering,
                 "The paper's literal Algorithm 1: a vertex that cannot be removed leaves the Voronoi clustering "
                 "D anyway, so its neighbours fail cond_1 (a larger drain)");
+  sub->add_flag("!--no-retry-kept", args->build.retry_kept,
+                "Do not try the refused vertices again after each level (then a refusal at a fine level "
+                "stays for good, and its neighbours are often refused in turn)");
   sub->add_option("--threads", args->threads, "Worker threads (0: all cores)")->default_val(0)->check(non_negative_number());
   add_fill_holes_flag(*sub, args->fill_holes);
   sub->add_flag("--json", args->json, "Print a JSON report on stdout");

@@ -962,6 +962,47 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     return Verdict::accepted;
   };
 
+  // Whether the hole of a star, a cycle of directed edges, has a triangulation without inner
+  // vertices whose every triangle keeps the shape bounds. The new triangles of a removal are
+  // one (LM1), so without it the removal is refused whatever the clustering gives, and neither
+  // cluster refinement nor a retry can change that. Dynamic programming over the chords of the
+  // polygon (a hole has a handful of vertices). A hole that is not one cycle counts as
+  // triangulable: the checks of the step decide.
+  const auto hole_triangulable = [&](const std::vector<std::pair<std::uint32_t, std::uint32_t>>& hole) {
+    const std::size_t k = hole.size();
+    if (k < 3 || k > 64) return true;
+    const auto from = [&](std::uint32_t v) {  // the hole's edge leaving v, or end
+      const auto e = std::lower_bound(hole.begin(), hole.end(), std::pair{v, std::uint32_t{0}});
+      return e != hole.end() && e->first == v ? e : hole.end();
+    };
+    std::vector<std::uint32_t> cycle{hole[0].first};
+    for (std::size_t i = 1; i < k; ++i) {
+      const auto e = from(cycle.back());
+      if (e == hole.end()) return true;
+      cycle.push_back(e->second);
+    }
+    const auto last = from(cycle.back());
+    if (last == hole.end() || last->second != cycle[0]) return true;
+    // ok[i * k + j]: the chain cycle[i..j] closed by the chord (i, j) has such a triangulation.
+    std::vector<char> ok(k * k, 0);
+    for (std::size_t i = 0; i + 1 < k; ++i) ok[i * k + i + 1] = 1;
+    for (std::size_t len = 2; len < k; ++len) {
+      for (std::size_t i = 0; i + len < k; ++i) {
+        const std::size_t j = i + len;
+        for (std::size_t m = i + 1; m < j && ok[i * k + j] == 0; ++m) {
+          const bool fits = shape_bounds.holds(points[cycle[i]], points[cycle[m]], points[cycle[j]]);
+          ok[i * k + j] = static_cast<char>(ok[i * k + m] != 0 && ok[m * k + j] != 0 && fits);
+        }
+      }
+    }
+    return ok[k - 1] != 0;
+  };
+  // A shape refusal no clustering can undo (see hole_triangulable).
+  using Hole = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
+  const auto hopeless = [&](Verdict verdict, const Hole& hole) {
+    return verdict == Verdict::shape && !hole_triangulable(hole);
+  };
+
   // Algorithm 1: w = h down to 2, p_w = graded sample w - 1 (0-based). One step, as the
   // paper has it; returns whether it changed the clustering or C (then `touch`, the proxies
   // it read and changed, is filled).
@@ -980,17 +1021,6 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     for (const Tri& t : new_triangles) current.add(mt, t, node);
     ++stats.removed;
   };
-  const auto count_kept = [&](Verdict verdict) {
-    if (verdict == Verdict::not_disk) ++stats.kept_not_disk;
-    if (verdict == Verdict::topology) ++stats.kept_topology;
-    if (verdict == Verdict::shape) ++stats.kept_shape;
-  };
-  // Cluster refinement is tried for these refusals (a topological one, cond_2 or a pillow,
-  // is not a resolution problem).
-  const auto refinable = [&](Verdict verdict, std::size_t cluster_size) {
-    return (verdict == Verdict::shape || verdict == Verdict::not_disk) && options.refinement_levels > 0 &&
-           cluster_size <= options.refinement_max_cluster;
-  };
   // St(p_w, C), sorted (as St(p_w, D_w) is).
   const auto star_in_c = [&](std::uint32_t w) {
     std::vector<Tri> star_c;
@@ -998,13 +1028,46 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     std::sort(star_c.begin(), star_c.end());
     return star_c;
   };
+  // The refused vertices, tried again after each level (BuildOptions::retry_kept): each with
+  // the counter of its refusal and its star in C when it was last tried. While one is tried
+  // again, `retrying` points to it and a refusal only moves its count.
+  using KeptCount = std::size_t BuildStats::*;
+  struct Held {
+    std::uint32_t w;
+    KeptCount reason;
+    std::vector<Tri> star;
+  };
+  std::vector<Held> held;
+  Held* retrying = nullptr;
+  const bool retry = options.retry_kept && options.conflicts_stay_in_clustering;
+  const auto keep = [&](std::uint32_t w, KeptCount reason) {
+    if (retrying != nullptr) {
+      --(stats.*(retrying->reason));
+      ++(stats.*reason);
+      retrying->reason = reason;
+      return;
+    }
+    ++(stats.*reason);
+    if (retry) held.push_back({w, reason, star_in_c(w)});
+  };
+  const auto count_kept = [&](std::uint32_t w, Verdict verdict) {
+    if (verdict == Verdict::not_disk) keep(w, &BuildStats::kept_not_disk);
+    if (verdict == Verdict::topology) keep(w, &BuildStats::kept_topology);
+    if (verdict == Verdict::shape) keep(w, &BuildStats::kept_shape);
+  };
+  // Cluster refinement is tried for these refusals (a topological one, cond_2 or a pillow,
+  // is not a resolution problem), once: not again when a refused vertex is tried again.
+  const auto refinable = [&](Verdict verdict, std::size_t cluster_size) {
+    return (verdict == Verdict::shape || verdict == Verdict::not_disk) && options.refinement_levels > 0 &&
+           cluster_size <= options.refinement_max_cluster && retrying == nullptr;
+  };
   const auto step = [&](std::uint32_t w, std::vector<std::uint32_t>& touch) {
     // St(p_w, D_w), read before the clusters change.
     const std::vector<Tri> star_d = clusters.star(w, &touch);
     const std::vector<Tri> star_c = star_in_c(w);
 
     if (star_d != star_c || star_c.empty()) {
-      ++stats.kept_mismatch;
+      keep(w, &BuildStats::kept_mismatch);
       // The paper's D moves on without p_w (§6.4.3); by default p_w stays in D as in C.
       if (!options.conflicts_stay_in_clustering) (void)clusters.remove(w);
       return !options.conflicts_stay_in_clustering;
@@ -1015,7 +1078,15 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     std::vector<std::uint32_t> moved = clusters.remove(w);
     Verdict verdict = judge(w, star_c, hole, moved, added, clustering_label);
     bool refined = false;
-    for (int round = 0; refinable(verdict, moved.size()) && round < options.refinement_levels; ++round) {
+    // (Not when the hole has no triangulation within the bounds: refining cannot help.)
+    int hole_ok = -1;  // hole_triangulable(hole) once known
+    const auto worth_refining = [&] {
+      if (!refinable(verdict, moved.size())) return false;
+      if (verdict != Verdict::shape) return true;
+      if (hole_ok < 0) hole_ok = hole_triangulable(hole) ? 1 : 0;
+      return hole_ok == 1;
+    };
+    for (int round = 0; round < options.refinement_levels && worth_refining(); ++round) {
       clusters.restore(w, moved);
       stats.refined_faces += clusters.refine(w);
       ++stats.refinements;
@@ -1026,7 +1097,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
       if (verdict == Verdict::accepted) ++stats.rescued_by_refinement;
     }
     if (verdict != Verdict::accepted) {
-      count_kept(verdict);
+      count_kept(w, verdict);
       if (options.conflicts_stay_in_clustering) clusters.restore(w, moved);
       return refined || !options.conflicts_stay_in_clustering;
     }
@@ -1061,7 +1132,9 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
       trial.kind = Trial::Kind::accepted;
       std::swap(trial.assigned, overlay.assigned());
     } else {
-      trial.kind = refinable(trial.verdict, clusters.members(w).size()) ? Trial::Kind::one_by_one : Trial::Kind::refused;
+      trial.kind = refinable(trial.verdict, clusters.members(w).size()) && !hopeless(trial.verdict, hole)
+                       ? Trial::Kind::one_by_one
+                       : Trial::Kind::refused;
     }
   };
   const bool speculate = options.conflicts_stay_in_clustering && tbb::this_task_arena::max_concurrency() > 1;
@@ -1070,12 +1143,48 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   std::vector<std::uint32_t> changed_in(n, 0);  // changed_in[p] == window: p changed in this window
   std::uint32_t window_id = 0;
   std::vector<std::uint32_t> touch;
+  // The refused vertices whose star in C changed since they were last tried are tried again
+  // (finest first, as Algorithm 1 goes), each a step like any other: a removal that now
+  // passes every check becomes a node after the ones that changed its star.
+  const auto retry_held = [&] {
+    std::vector<Held> still;
+    for (Held& h : held) {
+      std::vector<Tri> star = star_in_c(h.w);
+      if (star == h.star) {
+        still.push_back(std::move(h));
+        continue;
+      }
+      if (options.enforce_shape_bound && !hole_triangulable(boundary_edges(star))) {
+        h.star = std::move(star);  // refused again whatever the clustering gives
+        still.push_back(std::move(h));
+        continue;
+      }
+      const std::size_t removed = stats.removed;
+      retrying = &h;
+      (void)step(h.w, touch);
+      retrying = nullptr;
+      if (stats.removed > removed) {
+        --(stats.*(h.reason));
+        ++stats.removed_on_retry;
+        continue;
+      }
+      h.star = std::move(star);
+      still.push_back(std::move(h));
+    }
+    held.swap(still);
+  };
+  // The first sample of each level (the samples are graded coarse to fine, level by level).
+  std::vector<std::uint32_t> level_first(samples[n - 1].level + 2, n);
+  for (std::uint32_t s = n; s-- > 0;) level_first[samples[s].level] = s;
   for (std::uint32_t w = n - 1; w >= 1;) {
+    if (retry && w + 1 < n && samples[w].level != samples[w + 1].level) retry_held();
     // About 64 steps at a time where the current mesh has many vertices, fewer where few are
     // left (tries that meet an earlier step's proxies are wasted), two from 512 down to 64
     // (about 1 % of them dropped on bunny00), one by one at the end.
-    const std::uint32_t k =
+    std::uint32_t k =
         !speculate ? 1 : std::min(w, w >= 512 ? std::min<std::uint32_t>(w / 256, 64) : (w >= 64 ? 2U : 1U));
+    // (A window stays within its level, so that the retries come between the levels.)
+    if (retry) k = std::min(k, w - level_first[samples[w].level] + 1);
     if (k == 1) {
       if ((n - 1 - w) % 256 == 0) report_progress(options.progress, "decimation", static_cast<double>(n - 1 - w) / n);
       (void)step(w, touch);
@@ -1104,9 +1213,9 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
       }
       ++stats.steps_from_tries;
       if (trial.kind == Trial::Kind::mismatch) {
-        ++stats.kept_mismatch;
+        keep(w, &BuildStats::kept_mismatch);
       } else if (trial.kind == Trial::Kind::refused) {
-        count_kept(trial.verdict);
+        count_kept(w, trial.verdict);
       } else {
         clusters.apply_removal(w, trial.assigned);
         commit(w, trial.added);
@@ -1114,6 +1223,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
       }
     }
   }
+  if (retry) retry_held();
   stats.dense_vertices_final = clusters.mesh().n_vertices();
   stats.dense_triangles_final = clusters.mesh().n_faces();
   // Drain.

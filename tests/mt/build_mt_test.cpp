@@ -396,3 +396,44 @@ INSTANTIATE_TEST_SUITE_P(Meshes, BuildMtRecovery,
                            std::string n = std::get<0>(param_info.param);
                            return n.substr(0, n.find('.'));
                          });
+
+// A refusal at a fine level, kept for good, makes its neighbours' new triangles meet a vertex
+// finer than their level; many are refused in turn, and the drain grows. Trying the refused
+// vertices again after each level (BuildOptions::retry_kept, the default) breaks that
+// cascade: on spot the drain goes from 52 triangles to 4 (measured; asserted with margin),
+// with every guarantee of the MT kept (checked for the default build by BuildMtData).
+TEST(BuildMtRetry, RefusedVerticesTriedAgainAfterEachLevel) {
+  HPDSMT_REQUIRE_DATA(path, "spot.obj");
+  const LoadedSurface s = load_closed_surface(path);
+  const SamplingResult sampling = sample_hierarchy(s.mesh, {});
+  BuildOptions once;
+  once.retry_kept = false;
+  const BuildResult a = build_mt(s.mesh, sampling, once);
+  const BuildResult b = build_mt(s.mesh, sampling);
+  const auto kept = [](const BuildStats& x) {
+    return x.kept_mismatch + x.kept_not_disk + x.kept_topology + x.kept_shape;
+  };
+  EXPECT_EQ(a.stats.removed_on_retry, 0u);
+  EXPECT_GT(b.stats.removed_on_retry, 0u);
+  // Every sample but the first is removed or kept, and the counts say which.
+  EXPECT_EQ(a.stats.removed + kept(a.stats) + 1, a.stats.samples);
+  EXPECT_EQ(b.stats.removed + kept(b.stats) + 1, b.stats.samples);
+  EXPECT_LT(2 * kept(b.stats), kept(a.stats));
+  EXPECT_LT(4 * b.stats.drain_triangles, a.stats.drain_triangles);
+  std::printf("spot: kept %zu -> %zu, drain %zu -> %zu triangles, %zu removed on a retry\n", kept(a.stats),
+              kept(b.stats), a.stats.drain_triangles, b.stats.drain_triangles, b.stats.removed_on_retry);
+  for (const BuildResult* r : {&a, &b}) {
+    EXPECT_EQ(check_mt(r->mt), "");
+    const TriangleSoup drain = mt_front_mesh(r->mt, static_cast<std::uint32_t>(r->mt.nodes.size() - 1));
+    const TopologyReport t = analyze_topology(drain);
+    EXPECT_TRUE(t.is_closed_connected_oriented_manifold());
+    EXPECT_EQ(t.genus, 0);
+  }
+  // A node that removes a vertex refused before comes after the nodes that removed the finer
+  // samples of its star: so some node removes a sample finer than an earlier node's.
+  bool out_of_order = false;
+  for (std::size_t j = 2; j + 1 < b.mt.nodes.size(); ++j) {
+    out_of_order = out_of_order || b.mt.nodes[j].sample > b.mt.nodes[j - 1].sample;
+  }
+  EXPECT_TRUE(out_of_order);
+}

@@ -6,7 +6,8 @@
 //
 // A removal whose new triangles fail a check is retried after cluster refinement (§6.4.1);
 // one that still fails is refused (the vertex stays, a conflicting vertex of Fig. 6), so every
-// triangle of the MT keeps the shape bound of Proposition 4. See docs/build-mt.md.
+// triangle of the MT keeps the shape bound of Proposition 4. A refused vertex is tried again
+// after each level while its star changes (a later node). See docs/build-mt.md.
 #pragma once
 
 #include <cstddef>
@@ -41,6 +42,11 @@ struct BuildOptions {
   /// fail cond_1 and stay too (a cascade). Measured drains: kitten 60 vs 152 triangles,
   /// fertility 170 vs 286. See docs/build-mt.md.
   bool conflicts_stay_in_clustering = true;
+  /// Try the refused vertices again after each level, those whose star in C has changed since
+  /// they were last tried (with conflicts_stay_in_clustering only). A refusal at a fine level
+  /// otherwise stays for good and its neighbours, whose new triangles meet it, are refused in
+  /// turn: a cascade of kept vertices. See docs/build-mt.md.
+  bool retry_kept = true;
   /// Topology recovery (§6.2): finer levels tried when RDT(P_h) is not homeomorphic to the
   /// input (topology_recovery.h); 0 refuses such an input instead.
   int topology_recovery_rounds = 8;
@@ -68,6 +74,7 @@ struct BuildStats {
   std::size_t kept_topology = 0;     ///< cond_2 failed: a neighbour would lose the disk property
   std::size_t kept_not_disk = 0;     ///< the new triangles do not fill the hole (LM1)
   std::size_t kept_shape = 0;        ///< a new triangle would break the shape bound
+  std::size_t removed_on_retry = 0;  ///< of the removed, those refused once and removed later
   std::size_t refinements = 0;       ///< cluster refinement steps (§6.4.1)
   std::size_t refined_removals = 0;  ///< removals that needed at least one refinement step
   std::size_t rescued_by_refinement = 0;  ///< of those, the ones accepted in the end
