@@ -966,9 +966,10 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   // vertices whose every triangle keeps the shape bounds. The new triangles of a removal are
   // one (LM1), so without it the removal is refused whatever the clustering gives, and neither
   // cluster refinement nor a retry can change that. Dynamic programming over the chords of the
-  // polygon (a hole has a handful of vertices). A hole that is not one cycle counts as
-  // triangulable: the checks of the step decide.
-  const auto hole_triangulable = [&](const std::vector<std::pair<std::uint32_t, std::uint32_t>>& hole) {
+  // polygon (a hole has a handful of vertices). A hole that is not one cycle, or has more than
+  // 64 edges, counts as triangulable: the checks of the step decide.
+  using Hole = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
+  const auto hole_triangulable = [&](const Hole& hole) {
     const std::size_t k = hole.size();
     if (k < 3 || k > 64) return true;
     const auto from = [&](std::uint32_t v) {  // the hole's edge leaving v, or end
@@ -998,7 +999,6 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     return ok[k - 1] != 0;
   };
   // A shape refusal no clustering can undo (see hole_triangulable).
-  using Hole = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
   const auto hopeless = [&](Verdict verdict, const Hole& hole) {
     return verdict == Verdict::shape && !hole_triangulable(hole);
   };
