@@ -436,4 +436,11 @@ TEST(BuildMtRetry, RefusedVerticesTriedAgainAfterEachLevel) {
     out_of_order = out_of_order || b.mt.nodes[j].sample > b.mt.nodes[j - 1].sample;
   }
   EXPECT_TRUE(out_of_order);
+  // The retries run between the windows of parallel tries: the MT is the one of the steps
+  // taken one by one.
+  tbb::task_arena one_thread(1);
+  const BuildResult sequential = one_thread.execute([&] { return build_mt(s.mesh, sampling); });
+  EXPECT_EQ(sequential.stats.steps_from_tries, 0u);
+  EXPECT_EQ(sequential.stats.removed_on_retry, b.stats.removed_on_retry);
+  EXPECT_TRUE(same_mt(sequential.mt, b.mt));
 }
