@@ -142,7 +142,7 @@ int run_build(BuildArgs& args) {
               "the first sample (mismatch %zu, not a disk %zu, topology %zu, shape %zu)\n",
               s.samples, sampling.levels.size(), sampling.coarsest_radius, sampling.finest_radius, s.removed,
               s.removed_on_retry,
-              s.kept_mismatch + s.kept_not_disk + s.kept_topology + s.kept_shape, s.kept_mismatch, s.kept_not_disk,
+              s.kept(), s.kept_mismatch, s.kept_not_disk,
               s.kept_topology, s.kept_shape);
   if (s.root_outside_bounds_before > 0) {
     std::printf("root repair: RDT of the finest level had %zu triangles outside the shape bounds; %zu finest-level "

@@ -998,10 +998,6 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     }
     return ok[k - 1] != 0;
   };
-  // A shape refusal no clustering can undo (see hole_triangulable).
-  const auto hopeless = [&](Verdict verdict, const Hole& hole) {
-    return verdict == Verdict::shape && !hole_triangulable(hole);
-  };
 
   // Algorithm 1: w = h down to 2, p_w = graded sample w - 1 (0-based). One step, as the
   // paper has it; returns whether it changed the clustering or C (then `touch`, the proxies
@@ -1056,10 +1052,13 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     if (verdict == Verdict::shape) keep(w, &BuildStats::kept_shape);
   };
   // Cluster refinement is tried for these refusals (a topological one, cond_2 or a pillow,
-  // is not a resolution problem), once: not again when a refused vertex is tried again.
-  const auto refinable = [&](Verdict verdict, std::size_t cluster_size) {
+  // is not a resolution problem), once: not again when a refused vertex is tried again; and
+  // not for a shape refusal whose hole has no triangulation within the bounds, which no
+  // clustering can undo (see hole_triangulable).
+  const auto refinable = [&](Verdict verdict, std::size_t cluster_size, const Hole& hole) {
     return (verdict == Verdict::shape || verdict == Verdict::not_disk) && options.refinement_levels > 0 &&
-           cluster_size <= options.refinement_max_cluster && retrying == nullptr;
+           cluster_size <= options.refinement_max_cluster && retrying == nullptr &&
+           (verdict != Verdict::shape || hole_triangulable(hole));
   };
   const auto step = [&](std::uint32_t w, std::vector<std::uint32_t>& touch) {
     // St(p_w, D_w), read before the clusters change.
@@ -1078,15 +1077,8 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     std::vector<std::uint32_t> moved = clusters.remove(w);
     Verdict verdict = judge(w, star_c, hole, moved, added, clustering_label);
     bool refined = false;
-    // (Not when the hole has no triangulation within the bounds: refining cannot help.)
-    int hole_ok = -1;  // hole_triangulable(hole) once known
-    const auto worth_refining = [&] {
-      if (!refinable(verdict, moved.size())) return false;
-      if (verdict != Verdict::shape) return true;
-      if (hole_ok < 0) hole_ok = hole_triangulable(hole) ? 1 : 0;
-      return hole_ok == 1;
-    };
-    for (int round = 0; round < options.refinement_levels && worth_refining(); ++round) {
+    for (int round = 0; round < options.refinement_levels && refinable(verdict, moved.size(), hole);
+         ++round) {
       clusters.restore(w, moved);
       stats.refined_faces += clusters.refine(w);
       ++stats.refinements;
@@ -1132,9 +1124,8 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
       trial.kind = Trial::Kind::accepted;
       std::swap(trial.assigned, overlay.assigned());
     } else {
-      trial.kind = refinable(trial.verdict, clusters.members(w).size()) && !hopeless(trial.verdict, hole)
-                       ? Trial::Kind::one_by_one
-                       : Trial::Kind::refused;
+      const bool refine = refinable(trial.verdict, clusters.members(w).size(), hole);
+      trial.kind = refine ? Trial::Kind::one_by_one : Trial::Kind::refused;
     }
   };
   const bool speculate = options.conflicts_stay_in_clustering && tbb::this_task_arena::max_concurrency() > 1;

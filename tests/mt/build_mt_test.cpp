@@ -410,18 +410,15 @@ TEST(BuildMtRetry, RefusedVerticesTriedAgainAfterEachLevel) {
   once.retry_kept = false;
   const BuildResult a = build_mt(s.mesh, sampling, once);
   const BuildResult b = build_mt(s.mesh, sampling);
-  const auto kept = [](const BuildStats& x) {
-    return x.kept_mismatch + x.kept_not_disk + x.kept_topology + x.kept_shape;
-  };
   EXPECT_EQ(a.stats.removed_on_retry, 0u);
   EXPECT_GT(b.stats.removed_on_retry, 0u);
   // Every sample but the first is removed or kept, and the counts say which.
-  EXPECT_EQ(a.stats.removed + kept(a.stats) + 1, a.stats.samples);
-  EXPECT_EQ(b.stats.removed + kept(b.stats) + 1, b.stats.samples);
-  EXPECT_LT(2 * kept(b.stats), kept(a.stats));
+  EXPECT_EQ(a.stats.removed + a.stats.kept() + 1, a.stats.samples);
+  EXPECT_EQ(b.stats.removed + b.stats.kept() + 1, b.stats.samples);
+  EXPECT_LT(2 * b.stats.kept(), a.stats.kept());
   EXPECT_LT(4 * b.stats.drain_triangles, a.stats.drain_triangles);
-  std::printf("spot: kept %zu -> %zu, drain %zu -> %zu triangles, %zu removed on a retry\n", kept(a.stats),
-              kept(b.stats), a.stats.drain_triangles, b.stats.drain_triangles, b.stats.removed_on_retry);
+  std::printf("spot: kept %zu -> %zu, drain %zu -> %zu triangles, %zu removed on a retry\n", a.stats.kept(),
+              b.stats.kept(), a.stats.drain_triangles, b.stats.drain_triangles, b.stats.removed_on_retry);
   for (const BuildResult* r : {&a, &b}) {
     EXPECT_EQ(check_mt(r->mt), "");
     const TriangleSoup drain = mt_front_mesh(r->mt, static_cast<std::uint32_t>(r->mt.nodes.size() - 1));

@@ -74,6 +74,10 @@ struct BuildStats {
   std::size_t kept_topology = 0;     ///< cond_2 failed: a neighbour would lose the disk property
   std::size_t kept_not_disk = 0;     ///< the new triangles do not fill the hole (LM1)
   std::size_t kept_shape = 0;        ///< a new triangle would break the shape bound
+  /// All the vertices kept (every sample but the first is removed or kept).
+  [[nodiscard]] std::size_t kept() const {
+    return kept_mismatch + kept_topology + kept_not_disk + kept_shape;
+  }
   std::size_t removed_on_retry = 0;  ///< of the removed, those refused once and removed later
   std::size_t refinements = 0;       ///< cluster refinement steps (§6.4.1)
   std::size_t refined_removals = 0;  ///< removals that needed at least one refinement step
