@@ -179,13 +179,45 @@ RestrictedDelaunayResult restricted_delaunay(const TriangleMesh& surface, const 
         direction = to_vec3(CGAL::ORIGIN + CGAL::cross_product(corner[1] - corner[0], corner[2] - corner[0]));
         if (CGAL::orientation(corner[0], corner[1], corner[2], apex) == CGAL::POSITIVE) direction = -direction;
       }
+      // With a covering radius, only the part of the dual edge near the corners can meet the
+      // surface: a crossing x is at the same distance d(x) from the three corners, its
+      // nearest points, and d(x) is below the covering radius, at most max_circumradius. So
+      // the edge is clipped to the ball of 1.01 max_circumradius about the first corner, a
+      // short segment that the tree answers with few boxes; the same crossings, so the same
+      // outcome. Computed from the edge's end nearer to the corner; where both ends are far
+      // (a flat cell's circumcentre), the rounding could exceed the margin, and the whole edge
+      // is tested.
+      bool clipped = false;
+      if (const double clip_r2 = 1.0201 * max_r2; std::isfinite(max_r2)) {
+        const Vec3 c = to_vec3(corner[0]);
+        const bool from_end = segment && squared_distance(end, c) < squared_distance(source, c);
+        const Vec3& anchor = from_end ? end : source;
+        const Vec3 offset = anchor - c;
+        if (squared_norm(offset) < 1e8 * max_r2) {
+          const Vec3 unit = normalized(from_end ? -direction : direction);  // from the anchor
+          const double along = dot(offset, unit);
+          const double perp2 = squared_norm(offset - unit * along);
+          if (!(perp2 < clip_r2)) return;  // the edge's line misses the ball
+          const double half = std::sqrt(clip_r2 - perp2);
+          const double length = segment ? norm(direction) : std::numeric_limits<double>::infinity();
+          const double lo = std::max(0.0, -along - half);
+          const double hi = std::min(length, -along + half);
+          if (!(lo < hi)) return;
+          Vec3 first = anchor + unit * lo;
+          Vec3 last = anchor + unit * hi;
+          if (from_end) std::swap(first, last);  // in the edge's own direction
+          source = first;
+          end = last;
+          clipped = true;
+        }
+      }
       const Kernel::Ray_3 ray(to_point(source), Kernel::Vector_3(direction.x, direction.y, direction.z));
       // A segment crossing exactly one surface triangle: that triangle is the first along the
       // ray through the segment too (an earlier one would lie on the segment), so the ray query
       // below is needed only for several crossings and for rays.
       std::vector<Primitive::Id>& crossed = crossed_scratch.local();
       crossed.clear();
-      if (segment) {
+      if (segment || clipped) {
         tree.all_intersected_primitives(Kernel::Segment_3(to_point(source), to_point(end)), std::back_inserter(crossed));
         if (crossed.empty()) return;
       } else if (!tree.do_intersect(ray)) {

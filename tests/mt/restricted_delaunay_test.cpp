@@ -251,9 +251,10 @@ TEST(RestrictedDelaunay, Bunny00Seed3HasConsistentOrientation) {
   EXPECT_GT(signed_volume6(r.triangulation) * surface_volume, 0.0) << "the RDT follows the surface's orientation";
 }
 
-// Skipping facets by circumradius (RestrictedDelaunayOptions::max_circumradius) gives the same
-// triangles when the radius bounds the points' covering radius, testing a fraction of the
-// facets; a radius below the spacing drops restricted triangles (the option does act).
+// Skipping facets by circumradius (RestrictedDelaunayOptions::max_circumradius), and clipping the
+// tested dual edges to that distance of their corners, gives the same triangles when the radius
+// bounds the points' covering radius, testing a fraction of the facets; a radius below the
+// spacing drops restricted triangles (the option does act).
 TEST(RestrictedDelaunay, CircumradiusFilterAtTheCoveringRadiusIsExact) {
   struct Case {
     const char* name;

@@ -25,7 +25,9 @@ struct RestrictedDelaunayOptions {
   /// skipped). Exact when the points cover the surface at this radius: a restricted facet's
   /// dual edge meets the surface at a point x whose nearest points are the facet's three
   /// corners, all at the same distance d(x) below the covering radius, and the triangle's
-  /// circumradius is at most d(x). Infinite (the default) tests every facet.
+  /// circumradius is at most d(x). For the same reason only the part of a tested dual edge
+  /// within (a hair more than) this distance of the corners is tested. Infinite (the default)
+  /// tests every facet along its whole dual edge.
   double max_circumradius = std::numeric_limits<double>::infinity();
 };
 
