@@ -85,10 +85,12 @@ class FrontCharts {
   [[nodiscard]] std::span<const std::uint32_t> around(std::uint32_t s) const { return around_[s]; }
   [[nodiscard]] const Triangle& triangle(std::uint32_t t) const { return mt_->triangles[t].vertices; }
   [[nodiscard]] const Vec3& position(std::uint32_t s) const { return mt_->samples[s].position; }
-  /// Whether images may be drawn with a face unfolded beside a star (image_chart_vertex): off
+  /// Whether images may be drawn with a face unfolded beside a star (image_chart): off
   /// during the replay, where the fronts are finer than the input and such images mean
   /// little; on for the front reached, as in check_bijectivity.
   [[nodiscard]] bool unfolds() const { return unfolds_; }
+  /// One face out of a star only (image_chart): the replay keeps its choices of before.
+  [[nodiscard]] int unfold_depth() const { return 1; }
   void set_unfolds(bool on) { unfolds_ = on; }
 
   [[nodiscard]] std::span<const param_detail::StarFace> star(std::uint32_t w) const {

@@ -10,6 +10,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hpdsmt/mesh/exceptions.h"
@@ -124,39 +125,63 @@ inline std::optional<std::array<Vec2, 3>> unfold_across(const Triangle& fv, cons
   return std::nullopt;
 }
 
-/// Corners of face f in the chart of w: its star corners, or f unfolded beside a star face.
+/// Corners of face f in the chart of w: its star corners, or f unfolded beside a star face;
+/// with depth 2 also f unfolded beside a face g that is itself unfolded beside a star face s
+/// across the edge of s away from w (a strip of two faces out of the star).
 template <class Charts>
-std::optional<std::array<Vec2, 3>> image_corners(const Charts& charts, std::uint32_t w, std::uint32_t f) {
+std::optional<std::array<Vec2, 3>> image_corners(const Charts& charts, std::uint32_t w, std::uint32_t f,
+                                                 int depth = 1) {
   if (const auto* c = charts.corners(w, f)) return *c;
+  const auto positions = [&](const Triangle& t) {
+    return std::array<Vec3, 3>{charts.position(t[0]), charts.position(t[1]), charts.position(t[2])};
+  };
   const Triangle& fv = charts.triangle(f);
-  const std::array<Vec3, 3> fp{charts.position(fv[0]), charts.position(fv[1]), charts.position(fv[2])};
+  const std::array<Vec3, 3> fp = positions(fv);
   for (const StarFace& s : charts.star(w)) {
     if (auto u = unfold_across(fv, fp, charts.triangle(s.face), s.corners)) return u;
+  }
+  if (depth < 2) return std::nullopt;
+  for (const StarFace& s : charts.star(w)) {
+    const Triangle& sv = charts.triangle(s.face);
+    const int k = sv[0] == w ? 0 : (sv[1] == w ? 1 : 2);
+    const std::uint32_t a = sv[static_cast<std::size_t>((k + 1) % 3)];
+    const std::uint32_t b = sv[static_cast<std::size_t>((k + 2) % 3)];
+    for (const StarFace& n : charts.star(a)) {  // the face across the edge (a, b) holds a
+      const Triangle& gv = charts.triangle(n.face);
+      if (n.face == s.face || (gv[0] != b && gv[1] != b && gv[2] != b)) continue;
+      const auto gc = unfold_across(gv, positions(gv), sv, s.corners);
+      if (!gc) continue;
+      if (auto u = unfold_across(fv, fp, gv, *gc)) return u;
+    }
   }
   return std::nullopt;
 }
 
 /// The chart an input triangle's image is drawn in, given the faces holding its vertices: the
-/// smallest vertex common to them; else the smallest vertex of theirs whose star holds each
-/// face or shares an edge with it (that face unfolded beside it, unfold_across), for images
-/// across a small base face, when the charts allow it (`unfolds()`); else none. `Charts`
-/// gives star, corners, triangle and position.
+/// smallest vertex common to them; else, when the charts allow it (`unfolds()`), for images
+/// across a small base face, the smallest vertex of theirs whose star holds each face or
+/// shares an edge with it (that face unfolded beside it, unfold_across); else, up to the
+/// charts' `unfold_depth()`, the same with faces two out of the star (image_corners); else
+/// none. Returns the vertex and the depth used (0: no unfolding). `Charts` gives star,
+/// corners, triangle, position, unfolds and unfold_depth.
 template <class Charts>
-std::uint32_t image_chart_vertex(const Charts& charts, std::span<const std::uint32_t> faces) {
+std::pair<std::uint32_t, int> image_chart(const Charts& charts, std::span<const std::uint32_t> faces) {
   const std::uint32_t common = charts.common_vertex(faces);
-  if (common != BaseLocation::none || !charts.unfolds()) return common;
+  if (common != BaseLocation::none || !charts.unfolds()) return {common, 0};
   std::vector<std::uint32_t> candidates;
   for (std::uint32_t f : faces) {
     for (std::uint32_t w : charts.triangle(f)) candidates.push_back(w);
   }
   std::sort(candidates.begin(), candidates.end());
   candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
-  for (std::uint32_t w : candidates) {
-    bool all = true;
-    for (std::uint32_t f : faces) all = all && image_corners(charts, w, f).has_value();
-    if (all) return w;
+  for (int depth = 1; depth <= charts.unfold_depth(); ++depth) {
+    for (std::uint32_t w : candidates) {
+      bool all = true;
+      for (std::uint32_t f : faces) all = all && image_corners(charts, w, f, depth).has_value();
+      if (all) return {w, depth};
+    }
   }
-  return BaseLocation::none;
+  return {BaseLocation::none, 0};
 }
 
 /// For every base vertex w, its star laid out in the plane by polar_layout. Each star face
@@ -204,6 +229,9 @@ class BaseCharts {
   [[nodiscard]] const Triangle& triangle(std::uint32_t face) const { return soup_->triangles[face]; }
   [[nodiscard]] const Vec3& position(std::uint32_t w) const { return soup_->points[w]; }
   [[nodiscard]] bool unfolds() const { return true; }
+  /// Faces up to two out of a star are unfolded (image_chart): an input triangle across a
+  /// base face smaller than itself still gets a chart.
+  [[nodiscard]] int unfold_depth() const { return 2; }
   [[nodiscard]] const TriangleSoup& soup() const { return *soup_; }
 
   using StarFace = param_detail::StarFace;
@@ -272,7 +300,7 @@ TriangleImage image_of(const Charts& charts, std::span<const BaseLocation> loc, 
     im.reference_area = 0.5 * orient(equilateral()[0], equilateral()[1], equilateral()[2]);
     return im;
   }
-  const std::uint32_t w = image_chart_vertex(charts, im.faces);
+  const auto [w, depth] = image_chart(charts, im.faces);
   if (w == BaseLocation::none) {
     im.kind = TriangleImage::Kind::no_chart;
     return im;
@@ -281,7 +309,7 @@ TriangleImage image_of(const Charts& charts, std::span<const BaseLocation> loc, 
   im.chart_vertex = w;
   std::array<Vec2, 3> ref{};
   for (int i = 0; i < 3; ++i) {
-    const std::array<Vec2, 3> c = *image_corners(charts, w, im.faces[i]);
+    const std::array<Vec2, 3> c = *image_corners(charts, w, im.faces[i], depth);
     if (i == 0) ref = c;
     im.q[i] = at(c, bary_of(loc[t[i]]));
   }

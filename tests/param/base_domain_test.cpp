@@ -12,6 +12,8 @@
 #include "hpdsmt/extract/extractor.h"
 #include "hpdsmt/io/load_surface.h"
 #include "hpdsmt/mesh/exceptions.h"
+#include "hpdsmt/mesh/procedural.h"
+#include "hpdsmt/mesh/sqrt3_subdivision.h"
 #include "hpdsmt/param/base_domain.h"
 #include "hpdsmt/param/map_check.h"
 #include "hpdsmt/param/map_outputs.h"
@@ -153,6 +155,64 @@ TEST(Parametrization, TheCheckCatchesScrambledMaps) {
   Parametrization missing = good;
   missing.vertex_location[3] = BaseLocation{};
   EXPECT_EQ(check_bijectivity(missing, f.mesh).unmapped, f.mesh.valence(Vertex(3)));
+}
+
+// Input triangles across small base faces: the radial map of an icosphere (slightly rotated)
+// onto the same icosphere with its faces above z = 0.5 split 1-to-3 is a bijection, and many
+// of its triangles over the split faces span base faces that share no vertex. The check draws
+// those in a chart of a vertex of theirs with faces unfolded up to two out of its star
+// (param_internal.h, image_chart): 3 of the 320 triangles are left without a chart, against 63
+// with one face out only (measured by setting BaseCharts::unfold_depth to 1), and none of the
+// charted ones folds. Mirrored, the same map folds.
+TEST(Parametrization, TheCheckDrawsTrianglesAcrossSmallBaseFaces) {
+  // The base: icosphere(2) with its faces whose centroid is above z = 0.5 split 1-to-3 (sqrt3).
+  TriangleMesh refined = TriangleMesh::from_soup(icosphere(2));
+  std::vector<Face> top;
+  for (Face f : refined.faces()) {
+    const auto [a, b, c] = refined.vertices(f);
+    if (refined.position(a).z + refined.position(b).z + refined.position(c).z > 1.5) top.push_back(f);
+  }
+  (void)sqrt3_refine(refined, top);
+  const TriangleSoup base = refined.to_soup();
+  TriangleSoup coarse = icosphere(2);
+  const double angle = 0.3;
+  const Vec3 k = normalized(Vec3{1.0, 2.0, 3.0});
+  for (Vec3& p : coarse.points) {  // about the axis k, by Rodrigues' formula
+    p = p * std::cos(angle) + cross(k, p) * std::sin(angle) + k * (dot(k, p) * (1.0 - std::cos(angle)));
+  }
+  const TriangleMesh input = TriangleMesh::from_soup(coarse);
+  Parametrization radial;
+  radial.base.mesh = base;
+  for (Vertex v : input.vertices()) {
+    const Vec3 x = input.position(v);
+    BaseLocation found;
+    for (std::uint32_t f = 0; f < base.triangles.size() && !found.valid(); ++f) {
+      // x = s (a + u (b - a) + v (c - a)), s > 0: Cramer's rule on the columns (b - a, c - a, -x).
+      const Vec3 a = base.points[base.triangles[f][0]];
+      const Vec3 e1 = base.points[base.triangles[f][1]] - a;
+      const Vec3 e2 = base.points[base.triangles[f][2]] - a;
+      const double det = dot(e1, cross(e2, -x));
+      if (std::abs(det) < 1e-15) continue;
+      const double u = dot(-a, cross(e2, -x)) / det;
+      const double w = dot(e1, cross(-a, -x)) / det;
+      const double scale = dot(e1, cross(e2, -a)) / det;  // s
+      if (scale > 0.0 && u >= 0.0 && w >= 0.0 && u + w <= 1.0) found = {f, u, w};
+    }
+    ASSERT_TRUE(found.valid()) << "vertex " << v.idx;
+    radial.vertex_location.push_back(found);
+  }
+  const BijectivityReport r = check_bijectivity(radial, input);
+  std::printf("[param] radial icosphere(2) -> icosphere(2) split above z = 0.5: %zu triangles, %zu in one "
+              "face, %zu straddling, %zu folded, %zu without a chart, coverage %.4f\n",
+              r.triangles, r.inside_one_face, r.straddling, r.folded, r.no_common_vertex, r.coverage);
+  EXPECT_EQ(r.folded, 0u);
+  EXPECT_EQ(r.degenerate, 0u);
+  EXPECT_LE(r.no_common_vertex, 5u) << "of " << r.triangles;
+  EXPECT_GT(r.coverage, 0.9);
+  EXPECT_LT(r.coverage, 1.1);
+  Parametrization mirrored = radial;
+  for (BaseLocation& l : mirrored.vertex_location) std::swap(l.u, l.v);
+  EXPECT_FALSE(check_bijectivity(mirrored, input).bijective());
 }
 
 TEST(Parametrization, RefusesAnInvalidFront) {

@@ -16,15 +16,17 @@ namespace hpdsmt {
 /// The image of an input triangle is its three mapped vertices joined by straight segments in
 /// a chart of the base domain: the base face's own equilateral chart when the three vertices
 /// lie in one base face, else the polar chart of the smallest base vertex common to the three
-/// base faces. The map is bijective when every image has positive signed area (the input
-/// and the base mesh are both oriented outwards) and the images cover the base domain once.
+/// base faces, else (a triangle across small base faces) the polar chart of one of their
+/// vertices with the other faces unfolded beside its star, up to two faces out. The map is
+/// bijective when every image has positive signed area (the input and the base mesh are both
+/// oriented outwards) and the images cover the base domain once.
 struct BijectivityReport {
   std::size_t triangles = 0;        ///< input triangles checked
   std::size_t inside_one_face = 0;  ///< their three vertices in one base face
   std::size_t straddling = 0;       ///< in a vertex chart
   std::size_t folded = 0;           ///< negative signed area: the triangle folds over
   std::size_t degenerate = 0;       ///< |signed area| below 1e-14 of the chart's triangle: collapsed
-  std::size_t no_common_vertex = 0; ///< the three base faces share no vertex (no chart)
+  std::size_t no_common_vertex = 0; ///< no chart: no shared vertex, and no unfolding reaches them
   std::size_t unmapped = 0;         ///< a vertex without a base location
   /// Sum of the images' areas, each in units of the base face holding it (straddling
   /// triangles: of the chart area of the face of their first vertex), over the base faces:
