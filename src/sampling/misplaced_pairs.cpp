@@ -53,9 +53,32 @@ MisplacedPairs count_misplaced_pairs(const TriangleMesh& mesh, const std::vector
   return count_misplaced_pairs(mesh, samples, candidates, beta);
 }
 
+// The adjacency (of the mesh, in its numbering) and the per-thread floods of the counts.
+struct MisplacedPairCounter::State {
+  struct Scratch {
+    NeighborhoodQuery query;
+    std::map<std::uint32_t, std::vector<std::uint32_t>> reach;  // sample -> sorted faces of N_beta
+  };
+  explicit State(const TriangleMesh& mesh)
+      : adjacency(std::make_shared<const FaceAdjacency>(mesh)),
+        scratch([&mesh, this] { return Scratch{NeighborhoodQuery(mesh, adjacency), {}}; }) {}
+  std::shared_ptr<const FaceAdjacency> adjacency;
+  tbb::enumerable_thread_specific<Scratch> scratch;
+};
+
+MisplacedPairCounter::MisplacedPairCounter(const TriangleMesh& mesh) : mesh_(mesh) {}
+MisplacedPairCounter::~MisplacedPairCounter() = default;
+
 MisplacedPairs count_misplaced_pairs(const TriangleMesh& mesh, const std::vector<SurfacePoint>& samples,
                                      const std::vector<std::pair<std::uint32_t, std::uint32_t>>& candidates,
                                      double beta) {
+  return MisplacedPairCounter(mesh).count(samples, candidates, beta);
+}
+
+MisplacedPairs MisplacedPairCounter::count(const std::vector<SurfacePoint>& samples,
+                                           const std::vector<std::pair<std::uint32_t, std::uint32_t>>& candidates,
+                                           double beta) {
+  const TriangleMesh& mesh = mesh_;
   MisplacedPairs out;
   out.candidates = candidates.size();
   if (candidates.empty()) return out;
@@ -74,15 +97,12 @@ MisplacedPairs count_misplaced_pairs(const TriangleMesh& mesh, const std::vector
                                static_cast<long>(std::floor(x.z / h))};
   };
   // The pairs are decided in parallel (their floods, of radius beta, can each cover much of
-  // the mesh); each thread keeps its own floods.
-  struct Scratch {
-    NeighborhoodQuery query;
-    std::map<std::uint32_t, std::vector<std::uint32_t>> reach;  // sample -> sorted faces of N_beta
-  };
-  const auto adjacency = std::make_shared<const FaceAdjacency>(mesh);
-  tbb::enumerable_thread_specific<Scratch> scratch([&] {
-    return Scratch{NeighborhoodQuery(mesh, adjacency), {}};
-  });
+  // the mesh); each thread keeps its own floods, for this call (the cache of N_beta is
+  // cleared: the samples and beta change between calls).
+  if (!state_) state_ = std::make_unique<State>(mesh);
+  using Scratch = State::Scratch;
+  tbb::enumerable_thread_specific<Scratch>& scratch = state_->scratch;
+  for (Scratch& local : scratch) local.reach.clear();
   // The sorted faces of N_beta(s), flooded once per thread.
   const auto faces_of = [&](Scratch& local, std::uint32_t s) -> const std::vector<std::uint32_t>& {
     auto it = local.reach.find(s);

@@ -1566,6 +1566,7 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
     }
     LevelSampler sampler(mesh, samples, samples_in_face, geometry, adjacency, order, radii, options);
     ClosePairs close_pairs;
+    MisplacedPairCounter misplaced(mesh);
     for (std::uint32_t w = 1; w <= n_levels; ++w) {
       const double r = radii[w];
       const double flood_limit = radii[w - 1];
@@ -1578,7 +1579,7 @@ SamplingResult sample_hierarchy(const TriangleMesh& mesh, const SamplingOptions&
           std::vector<SurfacePoint> where;
           where.reserve(samples.size());
           for (const Sample& smp : samples) where.push_back({order[smp.where.face], smp.where.u, smp.where.v});
-          const MisplacedPairs mp = count_misplaced_pairs(mesh, where, candidates, info.covering_radius);
+          const MisplacedPairs mp = misplaced.count(where, candidates, info.covering_radius);
           info.close_pairs = mp.candidates;
           info.misplaced_pairs = mp.misplaced;
         }

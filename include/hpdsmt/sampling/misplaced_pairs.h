@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -31,5 +32,24 @@ struct MisplacedPairs {
 [[nodiscard]] MisplacedPairs count_misplaced_pairs(
     const TriangleMesh& mesh, const std::vector<SurfacePoint>& samples,
     const std::vector<std::pair<std::uint32_t, std::uint32_t>>& candidates, double beta);
+
+/// count_misplaced_pairs with given candidates, for many samplings of one mesh (the levels of
+/// a hierarchy): the mesh's face adjacency and the per-thread flood state are made once, not
+/// per call. Not thread-safe (count() itself runs in parallel).
+class MisplacedPairCounter {
+ public:
+  explicit MisplacedPairCounter(const TriangleMesh& mesh);
+  ~MisplacedPairCounter();
+  MisplacedPairCounter(const MisplacedPairCounter&) = delete;
+  MisplacedPairCounter& operator=(const MisplacedPairCounter&) = delete;
+  [[nodiscard]] MisplacedPairs count(const std::vector<SurfacePoint>& samples,
+                                     const std::vector<std::pair<std::uint32_t, std::uint32_t>>& candidates,
+                                     double beta);
+
+ private:
+  struct State;
+  const TriangleMesh& mesh_;
+  std::unique_ptr<State> state_;  // made at the first call with candidates
+};
 
 }  // namespace hpdsmt
