@@ -1072,6 +1072,14 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
       return !options.conflicts_stay_in_clustering;
     }
     const auto hole = boundary_edges(star_c);
+    // A hole without a triangulation within the shape bounds refuses the removal whatever the
+    // clustering gives (see hole_triangulable): decided before the regrowth, which at the
+    // coarse levels moves 10^4-10^5 dense vertices only to be undone. (Where p_w leaves D on
+    // a refusal, the paper's variant, the regrowth is the step's outcome and runs.)
+    if (options.enforce_shape_bound && options.conflicts_stay_in_clustering && !hole_triangulable(hole)) {
+      count_kept(w, Verdict::shape);
+      return false;
+    }
     // D_{w-1}, then cluster refinement (§6.4.1) while the new triangles fail a check: reset
     // V_w to p_w, refine M_w by sqrt3, regrow, up to n_r times.
     std::vector<std::uint32_t> moved = clusters.remove(w);
@@ -1117,6 +1125,11 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
       return;
     }
     const auto hole = boundary_edges(star_c);
+    if (options.enforce_shape_bound && !hole_triangulable(hole)) {  // as in step()
+      trial.kind = Trial::Kind::refused;
+      trial.verdict = Verdict::shape;
+      return;
+    }
     clusters.try_remove(w, overlay);
     trial.verdict = judge(w, star_c, hole, clusters.members(w), trial.added,
                           [&](std::uint32_t v) { return clusters.label(overlay, v); });
