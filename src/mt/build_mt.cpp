@@ -1060,6 +1060,8 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
            cluster_size <= options.refinement_max_cluster && retrying == nullptr &&
            (verdict != Verdict::shape || hole_triangulable(hole));
   };
+  // Clusters from this many dense vertices have a hopeless hole refused before the regrowth.
+  constexpr std::size_t kDecideHoleFirst = 1024;
   const auto step = [&](std::uint32_t w, std::vector<std::uint32_t>& touch) {
     // St(p_w, D_w), read before the clusters change.
     const std::vector<Tri> star_d = clusters.star(w, &touch);
@@ -1073,10 +1075,13 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     }
     const auto hole = boundary_edges(star_c);
     // A hole without a triangulation within the shape bounds refuses the removal whatever the
-    // clustering gives (see hole_triangulable): decided before the regrowth, which at the
-    // coarse levels moves 10^4-10^5 dense vertices only to be undone. (Where p_w leaves D on
-    // a refusal, the paper's variant, the regrowth is the step's outcome and runs.)
-    if (options.enforce_shape_bound && options.conflicts_stay_in_clustering && !hole_triangulable(hole)) {
+    // clustering gives (see hole_triangulable): decided before the regrowth where the cluster
+    // is large, at the coarse levels, where the regrowth moves 10^4-10^5 dense vertices only to
+    // be undone (for the small clusters of the fine levels the test would cost more than the
+    // regrowth it saves). (Where p_w leaves D on a refusal, the paper's variant, the regrowth
+    // is the step's outcome and runs.)
+    if (options.enforce_shape_bound && options.conflicts_stay_in_clustering &&
+        clusters.members(w).size() >= kDecideHoleFirst && !hole_triangulable(hole)) {
       count_kept(w, Verdict::shape);
       return false;
     }
@@ -1125,7 +1130,8 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
       return;
     }
     const auto hole = boundary_edges(star_c);
-    if (options.enforce_shape_bound && !hole_triangulable(hole)) {  // as in step()
+    if (options.enforce_shape_bound && clusters.members(w).size() >= kDecideHoleFirst &&
+        !hole_triangulable(hole)) {  // as in step()
       trial.kind = Trial::Kind::refused;
       trial.verdict = Verdict::shape;
       return;
