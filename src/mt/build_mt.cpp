@@ -911,16 +911,26 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     for (const std::vector<Tri>& part : parts) initial.insert(initial.end(), part.begin(), part.end());
     tbb::parallel_sort(initial.begin(), initial.end());
     initial.erase(std::unique(initial.begin(), initial.end()), initial.end());
-    TriangleSoup dh;
-    dh.points = points;
-    for (const Tri& t : initial) dh.triangles.push_back(t);
-    const TopologyReport topo = analyze_topology(dh);
-    stats.initial_from_clustering = topo.is_closed_connected_oriented_manifold() && topo.isolated_vertices == 0 &&
-                                    topo.euler_characteristic == rdt.topology.euler_characteristic;
-    if (!stats.initial_from_clustering) {
-      initial.clear();
-      for (const Triangle& t : rdt.triangulation.triangles) initial.push_back(canonical({t[0], t[1], t[2]}));
+    // Mostly D_h is the RDT itself, oriented alike (on all the data meshes): its topology is
+    // then the RDT's, known already; only a D_h that differs is analysed.
+    std::vector<Tri> from_rdt;  // in the RDT's order, as T_0 takes them when D_h is refused
+    from_rdt.reserve(rdt.triangulation.triangles.size());
+    for (const Triangle& t : rdt.triangulation.triangles) from_rdt.push_back(canonical({t[0], t[1], t[2]}));
+    std::vector<Tri> rdt_set = from_rdt;
+    tbb::parallel_sort(rdt_set.begin(), rdt_set.end());
+    if (initial == rdt_set && rdt.triangulation.points.size() == points.size()) {
+      const TopologyReport& topo = rdt.topology;
+      stats.initial_from_clustering = topo.is_closed_connected_oriented_manifold() && topo.isolated_vertices == 0;
+    } else {
+      TriangleSoup dh;
+      dh.points = points;
+      for (const Tri& t : initial) dh.triangles.push_back(t);
+      const TopologyReport topo = analyze_topology(dh);
+      stats.initial_from_clustering = topo.is_closed_connected_oriented_manifold() &&
+                                      topo.isolated_vertices == 0 &&
+                                      topo.euler_characteristic == rdt.topology.euler_characteristic;
     }
+    if (!stats.initial_from_clustering) initial = std::move(from_rdt);
   }
   for (const Tri& t : initial) current.add(mt, t, 0);
   stats.root_triangles = mt.triangles.size();
