@@ -5,13 +5,12 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <numeric>
 #include <optional>
 #include <sstream>
 #include <tuple>
 #include <vector>
-
-#include <tbb/parallel_sort.h>
 
 #include "hpdsmt/mesh/exceptions.h"
 #include "hpdsmt/mesh/union_find.h"
@@ -25,6 +24,28 @@ struct EdgeUse {
   std::uint32_t corner;  // 3 * triangle + local index i of the directed edge t[i] -> t[i+1]
   bool forward;          // t[i] == lo
 };
+
+// Sorts `items` by `less`, whose first criterion is key(item) in [0, n_keys): a counting sort on
+// the key, then a sort of each run of equal keys (a handful of items per vertex here), so the
+// result is that of std::sort with `less` when `less` is a total order. Linear in the items
+// plus n_keys, against n log n for one sort over hundreds of thousands of items.
+template <class T, class Key, class Less>
+void sort_by_leading_key(std::vector<T>& items, std::uint32_t n_keys, Key key, Less less) {
+  std::vector<std::uint32_t> begin(static_cast<std::size_t>(n_keys) + 1, 0);
+  for (const T& item : items) ++begin[key(item) + 1];
+  std::partial_sum(begin.begin(), begin.end(), begin.begin());
+  std::vector<T> sorted(items.size());
+  {
+    std::vector<std::uint32_t> next(begin.begin(), begin.end() - 1);
+    for (const T& item : items) sorted[next[key(item)]++] = item;
+  }
+  for (std::uint32_t k = 0; k < n_keys; ++k) {
+    const auto first = sorted.begin() + begin[k];
+    const auto last = sorted.begin() + begin[k + 1];
+    if (last - first > 1) std::sort(first, last, less);
+  }
+  items.swap(sorted);
+}
 
 std::string plural(std::size_t n, const char* one, const char* many) {
   std::ostringstream s;
@@ -75,7 +96,9 @@ TopologyReport analyze_topology(const TriangleSoup& soup) {
       std::sort(k.begin(), k.end());
       keys.emplace_back(k, f);
     }
-    tbb::parallel_sort(keys.begin(), keys.end());  // distinct pairs: the order is total
+    // Distinct pairs: the order is total.
+    sort_by_leading_key(keys, nv, [](const std::pair<Triangle, std::uint32_t>& k) { return k.first[0]; },
+                        std::less<>());
     for (std::size_t i = 1; i < keys.size(); ++i) {
       if (keys[i].first == keys[i - 1].first) {
         ++r.duplicate_triangles;
@@ -126,7 +149,7 @@ TopologyReport analyze_topology(const TriangleSoup& soup) {
     }
   }
   // Corners are distinct: a total order, the same result from the parallel sort.
-  tbb::parallel_sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
+  sort_by_leading_key(uses, nv, [](const EdgeUse& u) { return u.lo; }, [](const EdgeUse& x, const EdgeUse& y) {
     return std::tie(x.lo, x.hi, x.corner) < std::tie(y.lo, y.hi, y.corner);
   });
 
