@@ -211,14 +211,19 @@ class Clustering {
   /// the overlay's next try.
   void try_remove(std::uint32_t p, Overlay& o) const {
     o.reset(members_[p].size());
+    o.proxy_ = p;
     for (std::uint32_t v : members_[p]) o.insert(v);
     o.assigned_.clear();
     OverlayAccess access{*this, o};
     grow_with(o.seeds_, o.queue_, access);
   }
   [[nodiscard]] std::uint32_t label(const Overlay& o, std::uint32_t v) const {
+    // The overlay holds exactly V_p, the vertices labelled p (the member lists are exact):
+    // any other vertex keeps its label without a look into the table.
+    const std::uint32_t l = label_[v];
+    if (l != o.proxy_) return l;
     const Overlay::Slot* slot = o.find(v);
-    return slot != nullptr ? slot->label : label_[v];
+    return slot != nullptr ? slot->label : l;
   }
 
   /// Makes a try_remove(p) real: the same state as remove(p) (up to the undo record, which only
@@ -428,6 +433,7 @@ class Clustering {
     };
     std::vector<Slot> slots_;
     std::uint32_t shift_ = 32;
+    std::uint32_t proxy_ = none;  // p of the last try_remove(p): the table holds V_p
     void reset(std::size_t n) {
       std::size_t size = 16;
       shift_ = 28;
