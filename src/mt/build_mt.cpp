@@ -530,6 +530,10 @@ class Clustering {
     bool record;
     [[nodiscard]] std::uint32_t label(std::uint32_t v) const { return c.label_[v]; }
     std::pair<double, std::uint32_t>& best(std::uint32_t v) const { return c.best_[v]; }
+    /// The pending seed of v when v has no label yet, else nullptr.
+    std::pair<double, std::uint32_t>* pending(std::uint32_t v) const {
+      return c.label_[v] == none ? &c.best_[v] : nullptr;
+    }
     void prefetch(std::uint32_t v) const { __builtin_prefetch(&c.label_[v]); }
     void assign(std::uint32_t v, std::uint32_t p) const {
       c.label_[v] = p;
@@ -546,6 +550,13 @@ class Clustering {
     Overlay& o;
     [[nodiscard]] std::uint32_t label(std::uint32_t v) const { return c.label(o, v); }
     std::pair<double, std::uint32_t>& best(std::uint32_t v) const { return o.find_present(v).best; }
+    /// As DirectAccess::pending, with one look into the table (only V_p's vertices, labelled
+    /// p in the clustering, can be without a label).
+    std::pair<double, std::uint32_t>* pending(std::uint32_t v) const {
+      if (c.label_[v] != o.proxy_) return nullptr;
+      Overlay::Slot& slot = o.find_present(v);
+      return slot.label == none ? &slot.best : nullptr;
+    }
     void prefetch(std::uint32_t v) const { __builtin_prefetch(&c.label_[v]); }
     void assign(std::uint32_t v, std::uint32_t p) const {
       o.find_present(v).label = p;
@@ -555,14 +566,14 @@ class Clustering {
 
   template <class Access>
   void grow_with(const std::vector<Seed>& seeds, SeedQueue& queue, Access& access) const {
-    const auto offer = [&](const Seed& s) {
-      auto& b = access.best(s.vertex);
+    // b: the pending seed of s.vertex.
+    const auto offer_to = [&](std::pair<double, std::uint32_t>& b, const Seed& s) {
       // (b.first, b.second) <= (s.d, s.proxy): the pending seed pops first.
       if (b.first < s.d || (b.first == s.d && b.second <= s.proxy)) return;
       b = {s.d, s.proxy};
       queue.push(s);
     };
-    for (const Seed& s : seeds) offer(s);
+    for (const Seed& s : seeds) offer_to(access.best(s.vertex), s);
     const std::vector<Vec3>& position = dense_.positions();
     while (!queue.empty()) {
       const Seed s = queue.pop();
@@ -575,7 +586,8 @@ class Clustering {
       access.assign(s.vertex, s.proxy);
       const Vec3& proxy = proxy_position_[s.proxy];
       for (std::uint32_t u : ring(s.vertex)) {
-        if (access.label(u) == none) offer({squared_distance(proxy, position[u]), u, s.proxy});
+        // Unlabelled u only, its label and pending seed read in one go.
+        if (auto* b = access.pending(u)) offer_to(*b, {squared_distance(proxy, position[u]), u, s.proxy});
       }
     }
   }
