@@ -535,6 +535,12 @@ class Clustering {
       return c.label_[v] == none ? &c.best_[v] : nullptr;
     }
     void prefetch(std::uint32_t v) const { __builtin_prefetch(&c.label_[v]); }
+    /// assign(v, p) when v has no label yet; false (nothing done) when it has one.
+    bool claim(std::uint32_t v, std::uint32_t p) const {
+      if (c.label_[v] != none) return false;
+      assign(v, p);
+      return true;
+    }
     void assign(std::uint32_t v, std::uint32_t p) const {
       c.label_[v] = p;
       c.best_[v] = {inf, none};  // reset for the next growth that frees this vertex
@@ -558,9 +564,13 @@ class Clustering {
       return slot.label == none ? &slot.best : nullptr;
     }
     void prefetch(std::uint32_t v) const { __builtin_prefetch(&c.label_[v]); }
-    void assign(std::uint32_t v, std::uint32_t p) const {
-      o.find_present(v).label = p;
+    /// As DirectAccess::claim (the seeds are of V_p's vertices only: one look into the table).
+    bool claim(std::uint32_t v, std::uint32_t p) const {
+      Overlay::Slot& slot = o.find_present(v);
+      if (slot.label != none) return false;
+      slot.label = p;
       o.assigned_.emplace_back(v, p);
+      return true;
     }
   };
 
@@ -577,13 +587,12 @@ class Clustering {
     const std::vector<Vec3>& position = dense_.positions();
     while (!queue.empty()) {
       const Seed s = queue.pop();
-      if (access.label(s.vertex) != none) continue;
+      if (!access.claim(s.vertex, s.proxy)) continue;
       if (const std::uint32_t next = queue.next_vertex(); next != none) {  // hide the next pop's misses
         access.prefetch(next);
         __builtin_prefetch(&ring_span_[next]);
         __builtin_prefetch(&position[next]);
       }
-      access.assign(s.vertex, s.proxy);
       const Vec3& proxy = proxy_position_[s.proxy];
       for (std::uint32_t u : ring(s.vertex)) {
         // Unlabelled u only, its label and pending seed read in one go.
