@@ -680,8 +680,8 @@ SharpCreases sharp_creases(const TriangleMesh& mesh, double degrees) {
 // Directed boundary edges of a triangle set: edges whose reverse is not in the set, sorted.
 std::vector<std::pair<std::uint32_t, std::uint32_t>> boundary_edges(std::span<const Tri> tris) {
   using DirectedEdge = std::pair<std::uint32_t, std::uint32_t>;
-  std::vector<DirectedEdge> edges;
-  edges.reserve(3 * tris.size());
+  thread_local std::vector<DirectedEdge> edges;  // scratch
+  edges.clear();
   for (const Tri& t : tris) {
     for (int i = 0; i < 3; ++i) edges.emplace_back(t[i], t[(i + 1) % 3]);
   }
@@ -699,7 +699,8 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> boundary_edges(std::span<co
 // TOPODISKPROPERTY (§6.4.4) for p_l: every edge at p_l of a triangle in (F_l - F_w) u NF_l
 // is adjacent to exactly two triangles of that set.
 bool topological_disk_property(std::uint32_t pl, const std::vector<Tri>& kept, const std::vector<Tri>& added) {
-  std::vector<std::uint32_t> ends;  // the other endpoint of each edge at p_l, once per triangle
+  thread_local std::vector<std::uint32_t> ends;  // the other endpoint of each edge at p_l, once per triangle
+  ends.clear();
   const auto count = [&](const Tri& t) {
     for (int i = 0; i < 3; ++i) {
       if (t[i] == pl) {
@@ -986,9 +987,10 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
       if (current.contains(canonical({t[0], t[2], t[1]}))) return Verdict::topology;
     }
     // cond_2: every neighbour keeps the topological disk property.
+    thread_local std::vector<Tri> kept;  // scratch (judge runs in the parallel tries too)
     for (const auto& e : hole) {
       const std::uint32_t pl = e.first;
-      std::vector<Tri> kept;
+      kept.clear();
       for (const Combination::Entry& entry : current.incident(pl)) {
         const Tri& t = entry.t;
         if (t[0] != w && t[1] != w && t[2] != w) kept.push_back(t);
