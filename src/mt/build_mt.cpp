@@ -191,8 +191,9 @@ class Clustering {
   /// they are.
   /// With `touch`, also the proxies a removal of p reads and changes: p and the labels next
   /// to V_p, sorted.
-  std::vector<Tri> star(std::uint32_t p, std::vector<std::uint32_t>* touch = nullptr) {
-    std::vector<Tri> out = star_into(p, seeds_, touch);
+  /// (The result is a per-thread buffer, valid until the thread's next star().)
+  const std::vector<Tri>& star(std::uint32_t p, std::vector<std::uint32_t>* touch = nullptr) {
+    const std::vector<Tri>& out = star_into(p, seeds_, touch);
     seeds_of_ = p;
     return out;
   }
@@ -202,7 +203,7 @@ class Clustering {
 
   /// star(p, touch) without noting anything in the clustering: the seeds of a removal of p
   /// go to the overlay.
-  std::vector<Tri> star(std::uint32_t p, Overlay& o, std::vector<std::uint32_t>* touch) const {
+  const std::vector<Tri>& star(std::uint32_t p, Overlay& o, std::vector<std::uint32_t>* touch) const {
     return star_into(p, o.seeds_, touch);
   }
 
@@ -260,8 +261,10 @@ class Clustering {
   }
 
  private:
-  std::vector<Tri> star_into(std::uint32_t p, std::vector<Seed>& seeds, std::vector<std::uint32_t>* touch) const {
-    std::vector<Tri> out;
+  const std::vector<Tri>& star_into(std::uint32_t p, std::vector<Seed>& seeds,
+                                    std::vector<std::uint32_t>* touch) const {
+    thread_local std::vector<Tri> out;
+    out.clear();
     seeds.clear();
     if (touch != nullptr) touch->assign(1, p);
     for (std::uint32_t v : members_[p]) {
@@ -620,10 +623,12 @@ class Clustering {
 // Delaunay triangles read from the dense faces around the given vertices (Fig. 7): a face
 // whose three vertices have three different proxies is the triangle of those proxies.
 // `label_of(v)`: the proxy of dense vertex v (the clustering's, or a tried removal's).
+// The result is a per-thread buffer, valid until the thread's next call.
 template <class LabelOf>
-std::vector<Tri> delaunay_triangles_near(const Clustering& c, const std::vector<std::uint32_t>& vertices,
-                                         const LabelOf& label_of) {
-  std::vector<Tri> out;
+const std::vector<Tri>& delaunay_triangles_near(const Clustering& c, const std::vector<std::uint32_t>& vertices,
+                                                const LabelOf& label_of) {
+  thread_local std::vector<Tri> out;
+  out.clear();
   for (std::uint32_t v : vertices) {
     const std::span<const std::uint32_t> ring = c.ring(v);
     if (ring.empty()) continue;
@@ -1103,7 +1108,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   constexpr std::size_t kDecideHoleFirst = 1024;
   const auto step = [&](std::uint32_t w, std::vector<std::uint32_t>& touch) {
     // St(p_w, D_w), read before the clusters change.
-    const std::vector<Tri> star_d = clusters.star(w, &touch);
+    const std::vector<Tri>& star_d = clusters.star(w, &touch);
     const std::vector<Tri> star_c = star_in_c(w);
 
     if (star_d != star_c || star_c.empty()) {
@@ -1162,7 +1167,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     std::vector<std::pair<std::uint32_t, std::uint32_t>> assigned;
   };
   const auto try_step = [&](std::uint32_t w, Clustering::Overlay& overlay, Trial& trial) {
-    const std::vector<Tri> star_d = clusters.star(w, overlay, &trial.touch);
+    const std::vector<Tri>& star_d = clusters.star(w, overlay, &trial.touch);
     const std::vector<Tri> star_c = star_in_c(w);
     if (star_d != star_c || star_c.empty()) {
       trial.kind = Trial::Kind::mismatch;
