@@ -149,7 +149,8 @@ TopologyReport analyze_topology(const TriangleSoup& soup) {
     }
   }
   // Corners are distinct: a total order, the same result from the parallel sort.
-  sort_by_leading_key(uses, nv, [](const EdgeUse& u) { return u.lo; }, [](const EdgeUse& x, const EdgeUse& y) {
+  const auto edge_key = [](const EdgeUse& u) { return u.lo; };
+  sort_by_leading_key(uses, nv, edge_key, [](const EdgeUse& x, const EdgeUse& y) {
     return std::tie(x.lo, x.hi, x.corner) < std::tie(y.lo, y.hi, y.corner);
   });
 

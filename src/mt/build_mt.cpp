@@ -625,7 +625,8 @@ class Clustering {
 // `label_of(v)`: the proxy of dense vertex v (the clustering's, or a tried removal's).
 // The result is a per-thread buffer, valid until the thread's next call.
 template <class LabelOf>
-const std::vector<Tri>& delaunay_triangles_near(const Clustering& c, const std::vector<std::uint32_t>& vertices,
+const std::vector<Tri>& delaunay_triangles_near(const Clustering& c,
+                                                const std::vector<std::uint32_t>& vertices,
                                                 const LabelOf& label_of) {
   thread_local std::vector<Tri> out;
   out.clear();
@@ -953,7 +954,8 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     tbb::parallel_sort(rdt_set.begin(), rdt_set.end());
     if (initial == rdt_set && rdt.triangulation.points.size() == points.size()) {
       const TopologyReport& topo = rdt.topology;
-      stats.initial_from_clustering = topo.is_closed_connected_oriented_manifold() && topo.isolated_vertices == 0;
+      stats.initial_from_clustering =
+          topo.is_closed_connected_oriented_manifold() && topo.isolated_vertices == 0;
     } else {
       TriangleSoup dh;
       dh.points = points;

@@ -75,9 +75,9 @@ MisplacedPairs count_misplaced_pairs(const TriangleMesh& mesh, const std::vector
   return MisplacedPairCounter(mesh).count(samples, candidates, beta);
 }
 
-MisplacedPairs MisplacedPairCounter::count(const std::vector<SurfacePoint>& samples,
-                                           const std::vector<std::pair<std::uint32_t, std::uint32_t>>& candidates,
-                                           double beta) {
+MisplacedPairs MisplacedPairCounter::count(
+    const std::vector<SurfacePoint>& samples,
+    const std::vector<std::pair<std::uint32_t, std::uint32_t>>& candidates, double beta) {
   const TriangleMesh& mesh = mesh_;
   MisplacedPairs out;
   out.candidates = candidates.size();
