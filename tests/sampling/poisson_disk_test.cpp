@@ -13,6 +13,7 @@
 #include "hpdsmt/mesh/exceptions.h"
 #include "hpdsmt/mesh/procedural.h"
 #include "hpdsmt/sampling/localized_neighborhood.h"
+#include "hpdsmt/sampling/misplaced_pairs.h"
 #include "hpdsmt/sampling/sample_checks.h"
 #include "hpdsmt/io/load_surface.h"
 #include "test_paths.h"
@@ -384,6 +385,44 @@ TEST(PoissonDisk, MisplacedPairsOnlyAcrossThinParts) {
       EXPECT_GT(misplaced, 0u);
     }
   }
+}
+
+// A MisplacedPairCounter reused over several samplings of one mesh (as the levels of a
+// hierarchy use it) counts what a fresh count does for each: nothing it keeps between calls
+// (the floods of N_beta per sample) leaks into the next sampling. Thin-plate samplings of
+// eight seeds, at two betas each, through one counter.
+TEST(PoissonDisk, MisplacedPairCounterReusedCountsAsFresh) {
+  const TriangleMesh mesh = thin_plate();
+  MisplacedPairCounter counter(mesh);
+  std::size_t misplaced = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    SamplingOptions opt;
+    opt.finest_radius = 0.1;
+    opt.coarsest_radius = 0.1;
+    opt.seed = seed;
+    opt.count_misplaced_pairs = false;
+    const SamplingResult r = sample_hierarchy(mesh, opt);
+    std::vector<SurfacePoint> where;
+    for (const Sample& smp : r.samples) where.push_back(smp.where);
+    // The pairs closer than r in space (i < j, sorted), by brute force.
+    const double alpha = r.levels.back().radius;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> candidates;
+    for (std::uint32_t i = 0; i < r.samples.size(); ++i) {
+      for (std::uint32_t j = i + 1; j < r.samples.size(); ++j) {
+        if (distance(r.samples[i].position, r.samples[j].position) < alpha) candidates.emplace_back(i, j);
+      }
+    }
+    ASSERT_GT(candidates.size(), 10u) << "seed " << seed;
+    for (const double beta : {r.levels.back().covering_radius, 1.5 * r.levels.back().covering_radius}) {
+      const MisplacedPairs fresh = count_misplaced_pairs(mesh, where, candidates, beta);
+      const MisplacedPairs reused = counter.count(where, candidates, beta);
+      EXPECT_EQ(reused.candidates, fresh.candidates) << "seed " << seed << ", beta " << beta;
+      EXPECT_EQ(reused.misplaced, fresh.misplaced) << "seed " << seed << ", beta " << beta;
+      EXPECT_LE(fresh.misplaced, fresh.candidates);
+      misplaced += fresh.misplaced;
+    }
+  }
+  EXPECT_GT(misplaced, 0u);  // some sampling has misplaced pairs, so the counts can differ
 }
 
 // The exact void filling (VoidFilling::exact): other samples, the same properties.
