@@ -531,33 +531,28 @@ class Clustering {
   struct DirectAccess {
     Clustering& c;
     bool record;
-    [[nodiscard]] std::uint32_t label(std::uint32_t v) const { return c.label_[v]; }
     std::pair<double, std::uint32_t>& best(std::uint32_t v) const { return c.best_[v]; }
     /// The pending seed of v when v has no label yet, else nullptr.
     std::pair<double, std::uint32_t>* pending(std::uint32_t v) const {
       return c.label_[v] == none ? &c.best_[v] : nullptr;
     }
     void prefetch(std::uint32_t v) const { __builtin_prefetch(&c.label_[v]); }
-    /// assign(v, p) when v has no label yet; false (nothing done) when it has one.
+    /// Gives v the label p when it has none yet; false (nothing done) when it has one.
     bool claim(std::uint32_t v, std::uint32_t p) const {
       if (c.label_[v] != none) return false;
-      assign(v, p);
-      return true;
-    }
-    void assign(std::uint32_t v, std::uint32_t p) const {
       c.label_[v] = p;
       c.best_[v] = {inf, none};  // reset for the next growth that frees this vertex
       if (record) {
         c.members_[p].push_back(v);
         c.assigned_.push_back(p);
       }
+      return true;
     }
   };
   // ... or an overlay's, over the clustering's labels (V_p's vertices all have a slot).
   struct OverlayAccess {
     const Clustering& c;
     Overlay& o;
-    [[nodiscard]] std::uint32_t label(std::uint32_t v) const { return c.label(o, v); }
     std::pair<double, std::uint32_t>& best(std::uint32_t v) const { return o.find_present(v).best; }
     /// As DirectAccess::pending, with one look into the table (only V_p's vertices, labelled
     /// p in the clustering, can be without a label).
@@ -1106,8 +1101,16 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
            cluster_size <= options.refinement_max_cluster && retrying == nullptr &&
            (verdict != Verdict::shape || hole_triangulable(hole));
   };
-  // Clusters from this many dense vertices have a hopeless hole refused before the regrowth.
+  // A hole without a triangulation within the shape bounds refuses the removal of p_w whatever
+  // the clustering gives (see hole_triangulable): decided before the regrowth where the cluster
+  // is large, at the coarse levels, where the regrowth moves 10^4-10^5 dense vertices only to
+  // be undone (for the small clusters of the fine levels the test would cost more than the
+  // regrowth it saves).
   constexpr std::size_t kDecideHoleFirst = 1024;
+  const auto hopeless_before_regrowth = [&](std::uint32_t w, const Hole& hole) {
+    return options.enforce_shape_bound && clusters.members(w).size() >= kDecideHoleFirst &&
+           !hole_triangulable(hole);
+  };
   const auto step = [&](std::uint32_t w, std::vector<std::uint32_t>& touch) {
     // St(p_w, D_w), read before the clusters change.
     const std::vector<Tri>& star_d = clusters.star(w, &touch);
@@ -1120,14 +1123,9 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
       return !options.conflicts_stay_in_clustering;
     }
     const auto hole = boundary_edges(star_c);
-    // A hole without a triangulation within the shape bounds refuses the removal whatever the
-    // clustering gives (see hole_triangulable): decided before the regrowth where the cluster
-    // is large, at the coarse levels, where the regrowth moves 10^4-10^5 dense vertices only to
-    // be undone (for the small clusters of the fine levels the test would cost more than the
-    // regrowth it saves). (Where p_w leaves D on a refusal, the paper's variant, the regrowth
-    // is the step's outcome and runs.)
-    if (options.enforce_shape_bound && options.conflicts_stay_in_clustering &&
-        clusters.members(w).size() >= kDecideHoleFirst && !hole_triangulable(hole)) {
+    // (Where p_w leaves D on a refusal, the paper's variant, the regrowth is the step's
+    // outcome and runs.)
+    if (options.conflicts_stay_in_clustering && hopeless_before_regrowth(w, hole)) {
       count_kept(w, Verdict::shape);
       return false;
     }
@@ -1176,8 +1174,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
       return;
     }
     const auto hole = boundary_edges(star_c);
-    if (options.enforce_shape_bound && clusters.members(w).size() >= kDecideHoleFirst &&
-        !hole_triangulable(hole)) {  // as in step()
+    if (hopeless_before_regrowth(w, hole)) {  // as in step() (the tries run only where p_w stays)
       trial.kind = Trial::Kind::refused;
       trial.verdict = Verdict::shape;
       return;
