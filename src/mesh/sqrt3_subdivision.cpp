@@ -114,7 +114,7 @@ Sqrt3Result refine_faces(TriangleMesh& mesh, const std::vector<Face>& faces, con
 
 }  // namespace
 
-Sqrt3Result sqrt3_subdivide(TriangleMesh& mesh) {
+Sqrt3Result sqrt3_subdivide(TriangleMesh& mesh, bool record_parents) {
   // V -> V + F, E -> E + 3F, F -> 3F: one allocation per array. (Not in sqrt3_refine: an
   // exact reserve per small patch would reallocate every time.)
   mesh.reserve(mesh.n_vertices() + mesh.n_faces(), mesh.n_edges() + 3 * static_cast<std::size_t>(mesh.n_faces()),
@@ -123,7 +123,7 @@ Sqrt3Result sqrt3_subdivide(TriangleMesh& mesh) {
   faces.reserve(mesh.n_faces());
   for (Face f : mesh.faces()) faces.push_back(f);
   const auto every_face = [](Face) { return true; };
-  return refine_faces(mesh, faces, every_face, /*all=*/true, true);
+  return refine_faces(mesh, faces, every_face, /*all=*/true, record_parents);
 }
 
 Sqrt3Result sqrt3_refine(TriangleMesh& mesh, const std::vector<Face>& faces, bool record_parents) {

@@ -3,6 +3,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
@@ -236,8 +237,14 @@ void TriangleMesh::permute_vertices(const std::vector<std::uint32_t>& new_index)
     throw InvalidArgument("permute_vertices: " + std::to_string(new_index.size()) + " indices for " +
                           std::to_string(n) + " vertices");
   }
-  std::vector<Vec3> points(n);
-  std::vector<Halfedge> vertex_halfedge(n);
+  // The new arrays keep the old ones' capacity: a reserve() made before (room for later
+  // additions, address space only until written) survives the permutation.
+  std::vector<Vec3> points;
+  points.reserve(points_.capacity());
+  points.resize(n);
+  std::vector<Halfedge> vertex_halfedge;
+  vertex_halfedge.reserve(vertex_halfedge_.capacity());
+  vertex_halfedge.resize(n);
   std::vector<bool> taken(n, false);
   for (std::uint32_t v = 0; v < n; ++v) {
     const std::uint32_t w = new_index[v];
@@ -246,9 +253,13 @@ void TriangleMesh::permute_vertices(const std::vector<std::uint32_t>& new_index)
     points[w] = points_[v];
     vertex_halfedge[w] = vertex_halfedge_[v];
   }
-  for (Vertex& v : to_vertex_) {
-    if (v.is_valid()) v = Vertex(new_index[v.idx]);
-  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, to_vertex_.size(), 65536),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                        Vertex& v = to_vertex_[i];
+                        if (v.is_valid()) v = Vertex(new_index[v.idx]);
+                      }
+                    });
   points_ = std::move(points);
   vertex_halfedge_ = std::move(vertex_halfedge);
 }
@@ -406,13 +417,12 @@ void TriangleMesh::split_all_faces() {
       std::size_t{nh} + 6 * std::size_t{nf} >= Halfedge::invalid_index) {
     throw TopologyError("split_all_faces: mesh too large for 32-bit handles");
   }
-  points_.resize(nv + nf);
-  vertex_halfedge_.resize(nv + nf);
-  to_vertex_.resize(nh + 6 * nf);
-  next_.resize(nh + 6 * nf);
-  prev_.resize(nh + 6 * nf);
-  face_.resize(nh + 6 * nf);
-  face_halfedge_.resize(3 * nf);
+  // The arrays grow side by side: their first writes (page faults, for a large mesh most of
+  // the step's time) then run on every core.
+  tbb::parallel_invoke([&] { points_.resize(nv + nf); }, [&] { vertex_halfedge_.resize(nv + nf); },
+                       [&] { to_vertex_.resize(nh + 6 * nf); }, [&] { next_.resize(nh + 6 * nf); },
+                       [&] { prev_.resize(nh + 6 * nf); }, [&] { face_.resize(nh + 6 * nf); },
+                       [&] { face_halfedge_.resize(3 * nf); });
   // Face i touches only its own halfedges, its new ones and its new vertex, all at indices
   // fixed by i: the same writes as split(Face(i), centroid) for i = 0, 1, ... in turn.
   const auto split_range = [&](const tbb::blocked_range<std::uint32_t>& r) {

@@ -155,7 +155,15 @@ class Clustering {
  public:
   /// proxy_vertex[p]: the dense vertex of proxy p (sample p).
   Clustering(TriangleMesh dense, const std::vector<std::uint32_t>& proxy_vertex)
-      : dense_(std::move(dense)), label_(dense_.n_vertices(), none), members_(proxy_vertex.size()) {
+      : dense_(std::move(dense)), members_(proxy_vertex.size()) {
+    // Room for the vertices cluster refinement adds, as build_mt reserves M_d's arrays:
+    // address space only until written, and no copy of these arrays in the decimation.
+    const std::size_t room = 2 * std::size_t{dense_.n_vertices()};
+    label_.reserve(room);
+    label_.assign(dense_.n_vertices(), none);
+    best_.reserve(room);
+    best_.assign(dense_.n_vertices(), {inf, none});
+    ring_span_.reserve(room);
     build_rings();
     std::vector<Seed> seeds;
     proxy_position_.reserve(proxy_vertex.size());
@@ -893,7 +901,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     }
     dense.reserve(2 * v, 2 * e, 2 * f);
   }
-  for (int step = 0; step < options.dense_subdivisions; ++step) (void)sqrt3_subdivide(dense);
+  for (int step = 0; step < options.dense_subdivisions; ++step) (void)sqrt3_subdivide(dense, /*record_parents=*/false);
   stats.dense_vertices = dense.n_vertices();
   stats.dense_triangles = dense.n_faces();
   // Dense vertices in Morton order (the samples too: proxy p is dense vertex proxy_vertex[p]),

@@ -184,6 +184,37 @@ TEST(Sqrt3Subdivision, TwoStepsOnIcosphere) {
   EXPECT_GT(after_two, 48.0);
 }
 
+// Without parent records (the dense mesh of build_mt) the step gives the same mesh, also
+// after a permutation of the vertices into a mesh with room reserved (the arrays then grow in
+// parallel into memory reserved before, and keep that room through permute_vertices).
+TEST(Sqrt3Subdivision, WithoutParentsTheSameMesh) {
+  const TriangleSoup soup = torus(3.0, 1.0, 24, 12);
+  TriangleMesh with = TriangleMesh::from_soup(soup);
+  TriangleMesh without = TriangleMesh::from_soup(soup);
+  without.reserve(4 * without.n_vertices(), 40 * without.n_edges(), 40 * without.n_faces());
+  for (int step = 0; step < 2; ++step) {
+    const Sqrt3Result a = sqrt3_subdivide(with);
+    const Sqrt3Result b = sqrt3_subdivide(without, /*record_parents=*/false);
+    EXPECT_EQ(a.parent_faces.size(), with.n_faces());
+    EXPECT_TRUE(b.parent_faces.empty());
+    EXPECT_EQ(a.new_vertices, b.new_vertices);
+    EXPECT_EQ(a.flipped_edges, b.flipped_edges);
+  }
+  EXPECT_EQ(without.check_invariants(), "");
+  EXPECT_EQ(with.to_soup().triangles, without.to_soup().triangles);
+  EXPECT_EQ(with.positions(), without.positions());
+  // Permuted and refined once more: the same mesh up to the vertex numbering.
+  std::vector<std::uint32_t> order(with.n_vertices());
+  for (std::uint32_t v = 0; v < order.size(); ++v) order[v] = static_cast<std::uint32_t>(order.size()) - 1 - v;
+  with.permute_vertices(order);
+  without.permute_vertices(order);
+  (void)sqrt3_subdivide(with);
+  (void)sqrt3_subdivide(without, false);
+  EXPECT_EQ(without.check_invariants(), "");
+  EXPECT_EQ(with.to_soup().triangles, without.to_soup().triangles);
+  EXPECT_EQ(euler(without), 0);
+}
+
 TEST(Sqrt3Subdivision, OpenMeshesKeepTheirBoundary) {
   check_open_step(hexagon_fan(), "hexagon fan");
   TriangleSoup open_box = box({1.0, 1.0, 1.0}, 0.5);

@@ -44,8 +44,9 @@ struct Sqrt3Result {
 /// its centroid, then every old interior edge is flipped (boundary edges are not flipped, and
 /// unlike Kobbelt's scheme the boundary is not trisected every second step). Old vertices
 /// keep their positions and valences; on a closed mesh every new vertex has valence 6.
-/// V -> V + F, E -> E + 3F, F -> 3F.
-Sqrt3Result sqrt3_subdivide(TriangleMesh& mesh);
+/// V -> V + F, E -> E + 3F, F -> 3F. `record_parents` = false leaves `parent_faces` empty
+/// (an O(F) pass and array that a caller keeping only the mesh does not need).
+Sqrt3Result sqrt3_subdivide(TriangleMesh& mesh, bool record_parents = true);
 
 /// Adaptive step on a face subset (the cluster refinement of §6.4.1): splits the given faces
 /// at their centroids, then flips the old edges whose two sides were both refined. Edges
