@@ -116,13 +116,41 @@ RestrictedDelaunayResult restricted_delaunay(const TriangleMesh& surface, const 
     // cell's info is its index there.
     const CellCenters cc = cell_centers(dt);
     const std::vector<Vec3>& centers = cc.centers;
-    for (std::size_t i = 0; i < cc.cells.size(); ++i) {
-      cc.cells[i]->info() = cc.infinite[i] != 0 ? no_index : static_cast<std::uint32_t>(i);
-    }
+    const std::size_t n_cells = cc.cells.size();
+    // The finite facets as dt.finite_facets_begin() .. end() lists them, each once, from the
+    // same cell (the cells in container order, cc.cells' order, and facet (c, k) for k = 0..3
+    // unless c->neighbor(k) < c), gathered in parallel: the iterator walks ~10^6 facets one by
+    // one into a growing vector.
+    constexpr std::size_t block = 4096;
+    const std::size_t n_blocks = (n_cells + block - 1) / block;
+    std::vector<std::size_t> block_begin(n_blocks + 1, 0);
+    const Delaunay::Vertex_handle infinite_vertex = dt.infinite_vertex();
+    const auto listed = [&](std::size_t i, int k) {
+      const Delaunay::Cell_handle c = cc.cells[i];
+      if (c->neighbor(k) < c) return false;
+      return cc.infinite[i] == 0 || c->vertex(k) == infinite_vertex;  // a finite facet
+    };
+    tbb::parallel_for(std::size_t{0}, n_blocks, [&](std::size_t b) {
+      std::size_t count = 0;
+      for (std::size_t i = b * block; i < std::min(n_cells, (b + 1) * block); ++i) {
+        cc.cells[i]->info() = cc.infinite[i] != 0 ? no_index : static_cast<std::uint32_t>(i);
+        for (int k = 0; k < 4; ++k) count += listed(i, k) ? 1 : 0;
+      }
+      block_begin[b + 1] = count;
+    });
+    std::partial_sum(block_begin.begin(), block_begin.end(), block_begin.begin());
+    std::vector<Delaunay::Facet> facets(block_begin.back());
+    tbb::parallel_for(std::size_t{0}, n_blocks, [&](std::size_t b) {
+      std::size_t out = block_begin[b];
+      for (std::size_t i = b * block; i < std::min(n_cells, (b + 1) * block); ++i) {
+        for (int k = 0; k < 4; ++k) {
+          if (listed(i, k)) facets[out++] = Delaunay::Facet(cc.cells[i], k);
+        }
+      }
+    });
 
     // The dual edges are tested in parallel (the tree and the triangulation are only read),
     // each facet's outcome in its own slot, then gathered in facet order.
-    std::vector<Delaunay::Facet> facets(dt.finite_facets_begin(), dt.finite_facets_end());
     enum : std::uint8_t { missed = 0, degenerate = 1, restricted = 2, skipped = 3 };
     const double max_r2 = options.max_circumradius * options.max_circumradius;
     std::vector<std::uint8_t> status(facets.size(), missed);
