@@ -7,7 +7,8 @@
 #   bench/seed_sweep.sh [SEED ...]        # default: seeds 1..12
 # Environment: BUILD_DIR (default build), HPDSMT_DATA_DIR (default ../shared/data),
 # OUT_DIR (default a temporary folder, removed at the end), BUILD_ARGS (more options for
-# hpdsmt build, e.g. "--void-filling exact").
+# hpdsmt build, e.g. "--void-filling exact"), EXTRACT_ARGS (more options for hpdsmt extract,
+# e.g. "--shape-search").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 hpdsmt="${BUILD_DIR:-build}/bin/hpdsmt"
@@ -19,12 +20,13 @@ out="${OUT_DIR:-$(mktemp -d)}"
 seeds=("$@")
 [ ${#seeds[@]} -gt 0 ] || seeds=(1 2 3 4 5 6 7 8 9 10 11 12)
 read -r -a build_args <<< "${BUILD_ARGS:-}"
+read -r -a extract_args <<< "${EXTRACT_ARGS:-}"
 echo "seed requested triangles min_angle max_aspect hausdorff_percent drain"
 for seed in "${seeds[@]}"; do
   drain=$("$hpdsmt" build "$input" -o "$out/s$seed.hmt" --seed "$seed" -q --json "${build_args[@]}" |
     python3 -c "import json, sys; print(json.load(sys.stdin)['drain_triangles'])")
   for n in 148 388 736; do
-    "$hpdsmt" extract "$out/s$seed.hmt" -o "$out/s${seed}_$n.off" --triangles "$n" > /dev/null
+    "$hpdsmt" extract "$out/s$seed.hmt" -o "$out/s${seed}_$n.off" --triangles "$n" "${extract_args[@]}" > /dev/null
     "$hpdsmt" stats "$out/s${seed}_$n.off" --reference "$input" --json | python3 -c "
 import json, sys
 s = json.load(sys.stdin)

@@ -26,6 +26,11 @@ for n in 400 700 1000; do
   "$hpdsmt" extract "$out/model.hmt" -o "$out/uniform_$n.ply" --triangles "$n"
   "$hpdsmt" stats "$out/uniform_$n.ply" --reference "$mesh"
 done
+# The best-shaped front the shape search finds within 15 % of 700 triangles, with no larger
+# Hausdorff distance to the input than the uniform front's.
+echo "== hpdsmt extract $out/model.hmt -o $out/shaped_700.ply --triangles 700 --shape-search --mesh $mesh"
+"$hpdsmt" extract "$out/model.hmt" -o "$out/shaped_700.ply" --triangles 700 --shape-search --mesh "$mesh"
+"$hpdsmt" stats "$out/shaped_700.ply" --reference "$mesh"
 if [ "$mesh" = "$root/data/trefoil.off" ]; then
   echo "== hpdsmt extract $out/model.hmt -o $out/lens.ply --triangles 400 --lens-sphere 2,0,0,1.2 --lens-radius 0.01"
   "$hpdsmt" extract "$out/model.hmt" -o "$out/lens.ply" --triangles 400 --lens-sphere 2,0,0,1.2 --lens-radius 0.01

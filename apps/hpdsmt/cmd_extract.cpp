@@ -16,6 +16,8 @@
 #include "commands.h"
 #include "hpdsmt/extract/extractor.h"
 #include "hpdsmt/extract/scalar_field.h"
+#include "hpdsmt/extract/shape_search.h"
+#include "hpdsmt/metrics/hausdorff.h"
 #include "hpdsmt/io/load_surface.h"
 #include "hpdsmt/io/mesh_io.h"
 #include "hpdsmt/mesh/exceptions.h"
@@ -47,6 +49,9 @@ struct ExtractArgs {
   double view_factor = 0.01;
   double view_min_radius = 0.0;
   std::string start = "root";
+  bool shape_search = false;
+  double tolerance = 0.15;
+  double distance_goal = 0.0;
   bool json = false;
 };
 
@@ -144,6 +149,9 @@ int run_extract(const ExtractArgs& args) {
   if (!args.field.empty() && (!args.min_radius || !args.max_radius)) {
     throw InvalidArgument("--field needs --min-radius and --max-radius");
   }
+  if (args.shape_search && (!args.triangles || lens || !args.field.empty() || !args.camera.empty())) {
+    throw InvalidArgument("--shape-search needs --triangles and no lens, --field or --camera");
+  }
 
   auto t0 = Clock::now();
   const MultiTriangulation mt = read_hmt(args.model);
@@ -219,9 +227,44 @@ int run_extract(const ExtractArgs& args) {
   }
 
   t0 = Clock::now();
-  const Extraction e =
+  Extraction e =
       extract_static(graph, filter, {.start = args.start == "drain" ? WalkStart::drain : WalkStart::root});
   const double seconds_extract = seconds_since(t0);
+
+  // Shape search from the budget's uniform front (docs/extraction.md, "Shape search"): the
+  // distance to the input mesh when --mesh gives it, else to the root front (T_0).
+  std::optional<ShapeSearchResult> search;
+  nlohmann::json search_json;
+  if (args.shape_search) {
+    t0 = Clock::now();
+    const bool to_input = !args.mesh.empty();
+    const TriangleSoup reference =
+        to_input ? input_mesh(args, mt).to_soup() : front_mesh(mt, graph.created(mt.root())).mesh;
+    const double diagonal = bounding_box_diagonal(reference);
+    search = search_front_shape(graph, e.applied, reference,
+                                {.triangles = *args.triangles,
+                                 .tolerance = args.tolerance,
+                                 .hausdorff_goal = args.distance_goal / 100.0 * diagonal});
+    e.applied = search->applied;
+    e.triangles = front_triangles(graph, e.applied);
+    e.applied_nodes = static_cast<std::size_t>(std::count(e.applied.begin(), e.applied.end(), std::uint8_t{1}));
+    const auto measures = [&](const ShapeSearchMeasures& m) {
+      return nlohmann::json{{"triangles", m.triangles},
+                            {"min_angle", m.min_angle_deg},
+                            {"max_aspect_ratio", m.max_aspect},
+                            {"hausdorff", m.hausdorff},
+                            {"hausdorff_percent_of_diagonal", 100.0 * m.hausdorff / diagonal}};
+    };
+    search_json = {{"reference", to_input ? "input mesh" : "root front"},
+                   {"tolerance", args.tolerance},
+                   {"distance_goal_percent", args.distance_goal},
+                   {"start", measures(search->start)},
+                   {"end", measures(search->end)},
+                   {"rounds", search->rounds},
+                   {"chains_evaluated", search->chains_evaluated},
+                   {"distances_measured", search->distances_measured},
+                   {"seconds", seconds_since(t0)}};
+  }
 
   const FrontMesh front = front_mesh(mt, e.triangles);
   std::vector<double> face_level, face_node;
@@ -273,6 +316,7 @@ int run_extract(const ExtractArgs& args) {
     // JSON has no infinity: null means the bound is not finite (a coarsest-level prefix).
     j["hausdorff_bound"] = std::isfinite(bound) ? nlohmann::json(bound) : nlohmann::json(nullptr);
     j["nodes"] = {{"total", graph.n_nodes()}, {"applied", e.applied_nodes}, {"needed", e.needed_nodes}};
+    if (search) j["shape_search"] = search_json;
     j["timings"] = {{"read", seconds_read}, {"extract", seconds_extract}, {"write", seconds_write}};
     print_json(j);
     return 0;
@@ -284,6 +328,15 @@ int run_extract(const ExtractArgs& args) {
   if (budget)
     std::printf("triangle budget %zu: uniform level %u (%zu triangles)\n", *args.triangles, budget->level,
                 budget->triangles);
+  if (search) {
+    std::printf("shape search (%s, %d rounds): %zu -> %zu triangles, min angle %.2f -> %.2f deg, max aspect "
+                "%.3f -> %.3f, Hausdorff %.3f%% -> %.3f%% of the diagonal\n",
+                search_json["reference"].get<std::string>().c_str(), search->rounds, search->start.triangles,
+                search->end.triangles, search->start.min_angle_deg, search->end.min_angle_deg,
+                search->start.max_aspect, search->end.max_aspect,
+                search_json["start"]["hausdorff_percent_of_diagonal"].get<double>(),
+                search_json["end"]["hausdorff_percent_of_diagonal"].get<double>());
+  }
   std::printf("min angle %.2f deg, max aspect ratio %.3f; %zu triangles outside the bounds of c = %.3g\n",
               q.min_angle.min, q.aspect_ratio.max, v.violating_triangles, ratio);
   std::printf("hausdorff bound (Prop. 6) %s\nwrote %s\n",
@@ -340,6 +393,17 @@ Runner add_extract_command(CLI::App& app) {
                   "Static walk from the root (coarsen) or the drain (refine); same result")
       ->default_val("root")
       ->check(CLI::IsMember({"root", "drain"}));
+  sub->add_flag("--shape-search", args->shape_search,
+                "With --triangles: search the fronts within the tolerance of N for a larger minimum angle "
+                "and smaller aspect ratio, with no larger Hausdorff distance (to --mesh, else the root front)");
+  sub->add_option("--tolerance", args->tolerance, "Shape search: triangle counts within N (1 +- T)")
+      ->default_val(0.15)
+      ->check(CLI::Range(0.0, 0.9));
+  sub->add_option("--distance-goal", args->distance_goal,
+                  "Shape search: Hausdorff distance (% of the reference's diagonal) that shape steps may "
+                  "reach and distance steps stop at; 0: never larger, reduced while the shape allows")
+      ->default_val(0.0)
+      ->check(non_negative_number());
   sub->add_flag("--json", args->json, "Print a JSON report on stdout");
   return [args] { return run_extract(*args); };
 }

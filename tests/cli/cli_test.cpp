@@ -368,6 +368,27 @@ TEST(Cli, ExtractUniformLensAndFieldMeshes) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(read_file(again), bytes);
 
+  // The shape search from that uniform front: within 15 % of the budget, a minimum angle at
+  // least the uniform front's, no larger distance, the same guarantees; the file is its front.
+  const auto searched = dir / "searched.off";
+  r = run("extract " + quoted(model) + " -o " + quoted(searched) + " --triangles " + std::to_string(budget) +
+          " --shape-search --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto s = nlohmann::json::parse(r.out);
+  const auto& search = s["shape_search"];
+  EXPECT_EQ(search["reference"], "root front");
+  EXPECT_EQ(search["start"]["triangles"].get<std::size_t>(), n);
+  EXPECT_DOUBLE_EQ(search["start"]["min_angle"].get<double>(), j["min_angle"].get<double>());
+  EXPECT_EQ(search["end"]["triangles"], s["triangles"]);
+  EXPECT_DOUBLE_EQ(search["end"]["min_angle"].get<double>(), s["min_angle"].get<double>());
+  EXPECT_GE(s["min_angle"].get<double>(), j["min_angle"].get<double>());
+  EXPECT_LE(search["end"]["hausdorff"].get<double>(), search["start"]["hausdorff"].get<double>());
+  EXPECT_LE(std::abs(s["triangles"].get<double>() - static_cast<double>(budget)), 0.15 * static_cast<double>(budget));
+  EXPECT_EQ(s["closed_manifold"], true);
+  EXPECT_EQ(s["genus"], 1);
+  EXPECT_EQ(s["bounds"]["violating_triangles"], 0);
+  EXPECT_EQ(hpdsmt::read_mesh(searched).triangles.size(), s["triangles"].get<std::size_t>());
+
   // A lens at the finest resolution adds triangles to the uniform front around it.
   const hpdsmt::TriangleSoup input = hpdsmt::read_mesh(default_mesh);
   const hpdsmt::Vec3 p = input.points[0];
@@ -425,13 +446,17 @@ TEST(Cli, ExtractRefusesBrokenModelsAndBadOptions) {
                                  std::string("--lens-box 1,2,3 --lens-radius 0.1"),
                                  std::string("--lens-box 0,0,0,1,1,x --lens-radius 0.1"),
                                  std::string("--lens-sphere 0,0,0,1"), std::string("--lens-radius 0.1 --level 2"),
-                                 std::string("--field mean-curvature"),
+                                 std::string("--field mean-curvature"), std::string("--shape-search"),
+                                 std::string("--shape-search --level 2"),
+                                 std::string("--shape-search --triangles 50 --camera 1,2,3"),
                                  std::string("--camera 1,2 --view-factor 0.1")}) {
     r = run("extract " + m + " " + bad);
     EXPECT_EQ(r.exit_code, 1) << bad << ": " << r.err;
     EXPECT_EQ(r.err.rfind("hpdsmt: error: ", 0), 0u) << bad << ": " << r.err;
   }
   for (const std::string& usage : {std::string("--level 2 --radius 0.5"), std::string("--triangles -4"),
+                                   std::string("--triangles 50 --shape-search --tolerance 2"),
+                                   std::string("--triangles 50 --shape-search --distance-goal -1"),
                                    std::string("--radius 0"), std::string("--start middle --level 2"),
                                    std::string("--lens-box 0,0,0,1,1,1 --lens-sphere 0,0,0,1 --lens-radius 1")}) {
     r = run("extract " + m + " " + usage);

@@ -6,11 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "hpdsmt/extract/front.h"
+#include "hpdsmt/io/load_surface.h"
 #include "hpdsmt/mesh/procedural.h"
 #include "hpdsmt/mesh/triangle_mesh.h"
 #include "hpdsmt/mesh/validation.h"
@@ -49,6 +51,22 @@ inline const MtFixture& sphere_mt() {
 }
 inline const MtFixture& torus_mt() {
   static const auto f = make_fixture("torus", torus(2.0, 0.7, 64, 32), 0.15, 1);
+  return *f;
+}
+
+// Kitten's MT at the default radius, built once per test executable (the tests that use it
+// skip first when the shared data is absent).
+inline const MtFixture& kitten_mt(const std::filesystem::path& path) {
+  static const auto f = [&] {
+    auto out = std::make_unique<MtFixture>();
+    out->name = "kitten";
+    out->mesh = load_closed_surface(path).mesh;
+    out->sampling = sample_hierarchy(out->mesh, {});
+    out->mt = build_mt(out->mesh, out->sampling).mt;
+    out->genus = 1;
+    out->graph = std::make_unique<MtGraph>(out->mt);
+    return out;
+  }();
   return *f;
 }
 

@@ -19,21 +19,6 @@ using namespace hpdsmt;
 
 namespace {
 
-// Kitten's MT at the default radius, built once per test executable.
-const hpdsmt::test::MtFixture& kitten_mt(const std::filesystem::path& path) {
-  static const auto f = [&] {
-    auto out = std::make_unique<hpdsmt::test::MtFixture>();
-    out->name = "kitten";
-    out->mesh = load_closed_surface(path).mesh;
-    out->sampling = sample_hierarchy(out->mesh, {});
-    out->mt = build_mt(out->mesh, out->sampling).mt;
-    out->genus = 1;
-    out->graph = std::make_unique<MtGraph>(out->mt);
-    return out;
-  }();
-  return *f;
-}
-
 // After an update: the front is extract_static's for the filter (flags and triangles), and
 // old - removed + added = new, with removed in the old mesh and added not.
 void expect_update_matches_static(const MtGraph& g, const DynamicExtractor& dyn,
@@ -66,7 +51,7 @@ Bounds sample_bounds(const MultiTriangulation& mt) {
 
 TEST(ExtractKitten, UniformFrontsAndAMovingLens) {
   HPDSMT_REQUIRE_DATA(path, "kitten.off");
-  const hpdsmt::test::MtFixture& f = kitten_mt(path);
+  const hpdsmt::test::MtFixture& f = hpdsmt::test::kitten_mt(path);
   const MtGraph& g = *f.graph;
 
   const std::vector<UniformFront> levels = uniform_fronts(g);
@@ -122,7 +107,7 @@ TEST(ExtractKitten, UniformFrontsAndAMovingLens) {
 // dynamic front is the static one, and only nodes near the lenses were tested.
 TEST(ExtractKitten, ManySmallRandomLensMovesMatchStaticExtraction) {
   HPDSMT_REQUIRE_DATA(path, "kitten.off");
-  const hpdsmt::test::MtFixture& f = kitten_mt(path);
+  const hpdsmt::test::MtFixture& f = hpdsmt::test::kitten_mt(path);
   const MtGraph& g = *f.graph;
   const std::vector<UniformFront> levels = uniform_fronts(g);
   const Bounds b = sample_bounds(f.mt);
@@ -175,7 +160,7 @@ TEST(ExtractKitten, ManySmallRandomLensMovesMatchStaticExtraction) {
 // and without a lens); each move is a full scan and gives the static front.
 TEST(ExtractKitten, MovingCameraMatchesStaticExtraction) {
   HPDSMT_REQUIRE_DATA(path, "kitten.off");
-  const hpdsmt::test::MtFixture& f = kitten_mt(path);
+  const hpdsmt::test::MtFixture& f = hpdsmt::test::kitten_mt(path);
   const MtGraph& g = *f.graph;
   const std::vector<UniformFront> levels = uniform_fronts(g);
   const Bounds b = sample_bounds(f.mt);

@@ -1,0 +1,377 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hpdsmt/extract/shape_search.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "hpdsmt/geometry/aabb_tree.h"
+#include "hpdsmt/mesh/exceptions.h"
+#include "hpdsmt/metrics/triangle_quality.h"
+
+namespace hpdsmt {
+namespace {
+
+struct Move {
+  std::uint32_t node = 0;
+  bool coarsen = false;  // apply the node (coarser there), else un-apply it (finer there)
+};
+
+struct Measures {
+  std::size_t triangles = 0;
+  double min_angle = 0.0;
+  double max_aspect = 0.0;
+};
+
+// A front that moves by chains of moves and takes them back: the applied flags, the alive
+// triangles, and the triangles that joined since the last rebase(), so that a chain's front is
+// measured from the lists sorted at the rebase plus what the chain changed.
+class MovingFront {
+ public:
+  MovingFront(const MtGraph& graph, std::span<const std::uint8_t> start, const std::vector<double>& angle,
+              const std::vector<double>& aspect)
+      : graph_(graph),
+        angle_(angle),
+        aspect_(aspect),
+        applied_(start.begin(), start.end()),
+        alive_(graph.mt().triangles.size(), 0) {
+    by_angle_ = front_triangles(graph, applied_);  // the base until rebase() sorts it
+    for (const std::uint32_t t : by_angle_) {
+      alive_[t] = 1;
+      ++count_;
+    }
+    rebase();
+  }
+
+  struct Mark {
+    std::size_t log = 0, added = 0;
+  };
+  [[nodiscard]] Mark mark() const { return {log_.size(), added_.size()}; }
+  void undo(const Mark& m) {
+    while (log_.size() > m.log) {
+      const std::uint32_t x = log_.back();
+      log_.pop_back();
+      flip(x);
+    }
+    added_.resize(m.added);
+  }
+
+  // The move with the nodes the front's validity needs with it: applying a node needs its
+  // predecessors applied, un-applying it needs its successors un-applied.
+  void apply(const Move& m) {
+    std::vector<std::uint32_t>& stack = stack_;
+    stack.assign(1, m.node);
+    const std::uint8_t goal = m.coarsen ? 1 : 0;
+    while (!stack.empty()) {
+      const std::uint32_t x = stack.back();
+      if (applied_[x] == goal) {
+        stack.pop_back();
+        continue;
+      }
+      bool ready = true;
+      for (const std::uint32_t y : m.coarsen ? graph_.predecessors(x) : graph_.successors(x)) {
+        if (applied_[y] != goal) {
+          stack.push_back(y);
+          ready = false;
+        }
+      }
+      if (ready) {
+        stack.pop_back();
+        flip(x);
+        log_.push_back(x);
+      }
+    }
+  }
+
+  [[nodiscard]] Measures measures() const {
+    Measures m{count_, 180.0, 0.0};
+    for (const std::uint32_t t : by_angle_) {
+      if (alive_[t] != 0) {
+        m.min_angle = angle_[t];
+        break;
+      }
+    }
+    for (const std::uint32_t t : by_aspect_) {
+      if (alive_[t] != 0) {
+        m.max_aspect = aspect_[t];
+        break;
+      }
+    }
+    for (const std::uint32_t t : added_) {
+      if (alive_[t] == 0) continue;
+      m.min_angle = std::min(m.min_angle, angle_[t]);
+      m.max_aspect = std::max(m.max_aspect, aspect_[t]);
+    }
+    return m;
+  }
+
+  // The k alive triangles of least minimum angle (ties by index), least first.
+  [[nodiscard]] std::vector<std::uint32_t> worst(std::size_t k) const {
+    std::vector<std::uint32_t> out;
+    for (const std::uint32_t t : by_angle_) {
+      if (out.size() == k) break;
+      if (alive_[t] != 0) out.push_back(t);
+    }
+    for (const std::uint32_t t : added_) {
+      if (alive_[t] != 0) out.push_back(t);
+    }
+    const auto less = [&](std::uint32_t a, std::uint32_t b) {
+      return angle_[a] != angle_[b] ? angle_[a] < angle_[b] : a < b;
+    };
+    std::sort(out.begin(), out.end(), less);
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    if (out.size() > k) out.resize(k);
+    return out;
+  }
+
+  // The alive triangles, ascending.
+  [[nodiscard]] std::vector<std::uint32_t> triangles() const {
+    std::vector<std::uint32_t> out;
+    out.reserve(count_);
+    for (const std::uint32_t t : by_angle_) {
+      if (alive_[t] != 0) out.push_back(t);
+    }
+    for (const std::uint32_t t : added_) {
+      if (alive_[t] != 0) out.push_back(t);
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+
+  // Makes the current front the base: sorted lists, no log.
+  void rebase() {
+    by_angle_ = triangles();
+    by_aspect_ = by_angle_;
+    std::stable_sort(by_angle_.begin(), by_angle_.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return angle_[a] < angle_[b]; });
+    std::stable_sort(by_aspect_.begin(), by_aspect_.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return aspect_[a] > aspect_[b]; });
+    log_.clear();
+    added_.clear();
+  }
+
+  [[nodiscard]] const std::vector<std::uint8_t>& applied() const { return applied_; }
+
+ private:
+  // Applies or un-applies x; the caller keeps the front valid.
+  void flip(std::uint32_t x) {
+    const bool apply = applied_[x] == 0;
+    applied_[x] = apply ? 1 : 0;
+    const auto leave = apply ? graph_.floor(x) : graph_.created(x);
+    const auto join = apply ? graph_.created(x) : graph_.floor(x);
+    for (const std::uint32_t t : leave) {
+      alive_[t] = 0;
+      --count_;
+    }
+    for (const std::uint32_t t : join) {
+      alive_[t] = 1;
+      ++count_;
+      added_.push_back(t);
+    }
+  }
+
+  const MtGraph& graph_;
+  const std::vector<double>& angle_;
+  const std::vector<double>& aspect_;
+  std::vector<std::uint8_t> applied_;
+  std::vector<std::uint8_t> alive_;
+  std::size_t count_ = 0;
+  std::vector<std::uint32_t> by_angle_, by_aspect_;  // the base front, least angle / largest aspect first
+  std::vector<std::uint32_t> log_;                   // flipped nodes since the base
+  std::vector<std::uint32_t> added_;                 // triangles that joined since the base
+  std::vector<std::uint32_t> stack_;
+};
+
+struct Distance {
+  double value = 0.0;
+  Vec3 farthest{};
+};
+
+}  // namespace
+
+ShapeSearchResult search_front_shape(const MtGraph& graph, std::span<const std::uint8_t> start,
+                                     const TriangleSoup& reference, const ShapeSearchOptions& options) {
+  if (options.triangles == 0) throw InvalidArgument("shape search: the triangle budget is 0");
+  if (!(options.tolerance >= 0.0 && options.tolerance < 1.0)) {
+    throw InvalidArgument("shape search: the tolerance must be in [0, 1)");
+  }
+  if (options.depth < 1 || options.first_choices == 0 || options.later_choices == 0 ||
+      options.measured_per_round == 0 || options.max_rounds < 0) {
+    throw InvalidArgument("shape search: depth, choices and measured candidates must be at least 1");
+  }
+  if (!(options.hausdorff_goal >= 0.0)) throw InvalidArgument("shape search: the distance goal must be >= 0");
+  if (start.size() != graph.n_nodes())
+    throw InvalidArgument("shape search: the start front has the wrong size");
+  if (const std::string bad = check_front(graph, start); !bad.empty()) {
+    throw InvalidArgument("shape search: the start is not a valid front: " + bad);
+  }
+  const MultiTriangulation& mt = graph.mt();
+
+  // Every triangle's minimum angle and aspect ratio, once.
+  std::vector<double> angle(mt.triangles.size()), aspect(mt.triangles.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mt.triangles.size(), 16384),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t t = r.begin(); t != r.end(); ++t) {
+                        const auto& v = mt.triangles[t].vertices;
+                        const Vec3& a = mt.samples[v[0]].position;
+                        const Vec3& b = mt.samples[v[1]].position;
+                        const Vec3& c = mt.samples[v[2]].position;
+                        angle[t] = min_angle_degrees(a, b, c);
+                        aspect[t] = aspect_ratio(a, b, c);
+                      }
+                    });
+
+  const TriangleAabbTree reference_tree(reference);
+  HausdorffOptions area_only = options.hausdorff;
+  area_only.include_vertices = false;
+  area_only.include_edges = false;
+  ShapeSearchResult result;
+  MovingFront front(graph, start, angle, aspect);
+  const auto measure_distance = [&] {
+    ++result.distances_measured;
+    const FrontMesh mesh = front_mesh(mt, front.triangles());
+    const OneSidedDistance from_front =
+        one_sided_hausdorff_distance(mesh.mesh, reference_tree, options.hausdorff);
+    const OneSidedDistance to_front = one_sided_hausdorff_distance(reference, mesh.mesh, area_only);
+    return from_front.max >= to_front.max ? Distance{from_front.max, from_front.max_location}
+                                          : Distance{to_front.max, to_front.max_location};
+  };
+
+  const std::size_t n = options.triangles;
+  const auto lo = static_cast<std::size_t>(std::ceil(static_cast<double>(n) * (1.0 - options.tolerance)));
+  const auto hi = static_cast<std::size_t>(std::floor(static_cast<double>(n) * (1.0 + options.tolerance)));
+  // Chains may pass through counts this far outside the range on their way back into it.
+  const std::size_t slack = std::max<std::size_t>(8, hi - lo);
+  const auto in_range = [&](std::size_t c) { return c >= lo && c <= hi; };
+  const auto gap = [&](std::size_t c) { return c > n ? c - n : n - c; };
+  constexpr double eps = 1e-9;
+  const auto better_shape = [&](const Measures& a, const Measures& b) {
+    return a.min_angle > b.min_angle + eps ||
+           (a.min_angle > b.min_angle - eps && a.max_aspect < b.max_aspect - eps);
+  };
+
+  Measures current = front.measures();
+  Distance current_distance = measure_distance();
+  result.start = {current.triangles, current.min_angle, current.max_aspect, current_distance.value};
+
+  struct Candidate {
+    Measures m;
+    std::vector<Move> chain;
+  };
+  std::vector<Candidate> candidates;
+  std::vector<Move> chain;
+  // Chains of moves on the worst triangles, followed while they have not improved the shape.
+  const auto explore = [&](const auto& self, int d) -> void {
+    const std::vector<std::uint32_t> worst =
+        front.worst(d == 0 ? options.first_choices : options.later_choices);
+    for (const std::uint32_t t : worst) {
+      const MtTriangle& tri = mt.triangles[t];
+      for (const bool coarsen : {true, false}) {
+        if (coarsen ? tri.destroyer == graph.drain() : tri.creator == mt.root()) continue;
+        const MovingFront::Mark mark = front.mark();
+        const Move move{coarsen ? tri.destroyer : tri.creator, coarsen};
+        front.apply(move);
+        chain.push_back(move);
+        ++result.chains_evaluated;
+        const Measures m = front.measures();
+        if (in_range(m.triangles) && better_shape(m, current)) candidates.push_back({m, chain});
+        if (d + 1 < options.depth && !(m.min_angle > current.min_angle + eps) && m.triangles + slack >= lo &&
+            m.triangles <= hi + slack) {
+          self(self, d + 1);
+        }
+        chain.pop_back();
+        front.undo(mark);
+      }
+    }
+  };
+  const auto replay = [&](const std::vector<Move>& moves) {
+    for (const Move& m : moves) front.apply(m);
+  };
+
+  for (int round = 0; round < options.max_rounds; ++round) {
+    bool moved = false;
+    // Shape step: the best chain whose distance stays within max(goal, current).
+    candidates.clear();
+    explore(explore, 0);
+    std::stable_sort(candidates.begin(), candidates.end(), [&](const Candidate& a, const Candidate& b) {
+      if (a.m.min_angle != b.m.min_angle) return a.m.min_angle > b.m.min_angle;
+      if (a.m.max_aspect != b.m.max_aspect) return a.m.max_aspect < b.m.max_aspect;
+      return gap(a.m.triangles) < gap(b.m.triangles);
+    });
+    const double allowed = std::max(options.hausdorff_goal, current_distance.value);
+    for (std::size_t i = 0; i < std::min(candidates.size(), options.measured_per_round); ++i) {
+      const MovingFront::Mark mark = front.mark();
+      replay(candidates[i].chain);
+      const Distance d = measure_distance();
+      if (d.value <= allowed) {
+        current = candidates[i].m;
+        current_distance = d;
+        front.rebase();
+        moved = true;
+        break;
+      }
+      front.undo(mark);
+    }
+    // Distance step: refine next to the farthest point, keeping the shape.
+    if (current_distance.value > options.hausdorff_goal) {
+      // The applied nodes (samples not in the front) nearest to the farthest point: un-applying
+      // one puts its sample back there.
+      std::vector<std::pair<double, std::uint32_t>> near;
+      for (std::uint32_t j = 1; j < graph.drain(); ++j) {
+        if (front.applied()[j] != 0) {
+          near.emplace_back(distance(graph.position(j), current_distance.farthest) / graph.radius(j), j);
+        }
+      }
+      // (Most of the nearest are fine samples whose return refines far too much: up to
+      // 8 first_choices nearest are tried until first_choices fronts in range were measured.)
+      const std::size_t k = std::min(near.size(), 8 * options.first_choices);
+      std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k), near.end());
+      std::size_t tried = 0;
+      std::optional<std::pair<Move, Distance>> best;
+      Measures best_m{};
+      for (std::size_t i = 0; i < k && tried < options.first_choices; ++i) {
+        const MovingFront::Mark mark = front.mark();
+        const Move move{near[i].second, false};
+        front.apply(move);
+        ++result.chains_evaluated;
+        const Measures m = front.measures();
+        if (in_range(m.triangles)) ++tried;
+        // With a goal, the distance comes first until it is reached: the shape may get worse
+        // (never beyond the bounds every front keeps); without one it may not.
+        const bool shape_kept = m.min_angle >= current.min_angle && m.max_aspect <= current.max_aspect;
+        if (in_range(m.triangles) && (shape_kept || options.hausdorff_goal > 0.0)) {
+          const Distance d = measure_distance();
+          const bool closer = best ? d.value < best->second.value ||
+                                         (d.value == best->second.value && better_shape(m, best_m))
+                                   : d.value < current_distance.value;
+          if (closer) {
+            best = std::pair{move, d};
+            best_m = m;
+          }
+        }
+        front.undo(mark);
+      }
+      if (best) {
+        front.apply(best->first);
+        current = best_m;
+        current_distance = best->second;
+        front.rebase();
+        moved = true;
+      }
+    }
+    if (!moved) break;
+    ++result.rounds;
+  }
+  result.applied = front.applied();
+  result.end = {current.triangles, current.min_angle, current.max_aspect, current_distance.value};
+  return result;
+}
+
+}  // namespace hpdsmt

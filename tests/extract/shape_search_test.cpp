@@ -1,0 +1,154 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Shape search over the fronts near a triangle budget (extract/shape_search.h): the front it
+// returns is valid, a closed manifold of the input's genus within the bounds, within the
+// tolerance of the budget, with a minimum angle at least the start's and no larger distance;
+// the measures it reports are those of the front, recomputed here; the same call gives the same
+// front; bad starts and options are refused.
+#include "hpdsmt/extract/shape_search.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "extract_test_support.h"
+#include "hpdsmt/extract/extractor.h"
+#include "hpdsmt/geometry/aabb_tree.h"
+#include "hpdsmt/mesh/exceptions.h"
+#include "test_paths.h"
+
+using namespace hpdsmt;
+
+namespace {
+
+// The measures of a front, computed from its mesh as the search defines them.
+ShapeSearchMeasures measure(const MtGraph& g, const std::vector<std::uint8_t>& applied,
+                            const TriangleSoup& reference, const HausdorffOptions& options) {
+  const FrontMesh m = front_mesh(g.mt(), test::front_by_definition(g.mt(), applied));
+  const QualityStats q = triangle_quality(m.mesh);
+  HausdorffOptions area_only = options;
+  area_only.include_vertices = false;
+  area_only.include_edges = false;
+  const double from_front = one_sided_hausdorff_distance(m.mesh, TriangleAabbTree(reference), options).max;
+  const double to_front = one_sided_hausdorff_distance(reference, m.mesh, area_only).max;
+  return {m.mesh.triangles.size(), q.min_angle.min, q.aspect_ratio.max, std::max(from_front, to_front)};
+}
+
+// Searches from the uniform front of each budget; returns how many searches improved the
+// minimum angle.
+int check_searches(const test::MtFixture& f, const std::vector<std::size_t>& budgets) {
+  const MtGraph& g = *f.graph;
+  const TriangleSoup root = front_mesh(f.mt, g.created(f.mt.root())).mesh;
+  int improved = 0;
+  for (const std::size_t n : budgets) {
+    const std::string what = f.name + " budget " + std::to_string(n);
+    const UniformFront u = uniform_front_for_budget(g, n);
+    const std::vector<std::uint8_t> start = extract_static(g, {.uniform_radius = u.radius}).applied;
+    ShapeSearchOptions options;
+    options.triangles = n;
+    options.hausdorff.min_samples = 4000;  // fewer samples than the default 20,000: test time
+    const ShapeSearchResult r = search_front_shape(g, start, root, options);
+    const std::string invalid = check_front(g, r.applied);
+    EXPECT_EQ(invalid, "") << what;
+    if (!invalid.empty()) continue;
+    const std::vector<std::uint32_t> triangles = test::front_by_definition(f.mt, r.applied);
+    test::expect_good_front(f, triangles, what);
+
+    const ShapeSearchMeasures before = measure(g, start, root, options.hausdorff);
+    const ShapeSearchMeasures after = measure(g, r.applied, root, options.hausdorff);
+    EXPECT_EQ(r.start.triangles, before.triangles) << what;
+    EXPECT_DOUBLE_EQ(r.start.min_angle_deg, before.min_angle_deg) << what;
+    EXPECT_DOUBLE_EQ(r.start.max_aspect, before.max_aspect) << what;
+    EXPECT_DOUBLE_EQ(r.start.hausdorff, before.hausdorff) << what;
+    EXPECT_EQ(r.end.triangles, after.triangles) << what;
+    EXPECT_DOUBLE_EQ(r.end.min_angle_deg, after.min_angle_deg) << what;
+    EXPECT_DOUBLE_EQ(r.end.max_aspect, after.max_aspect) << what;
+    EXPECT_DOUBLE_EQ(r.end.hausdorff, after.hausdorff) << what;
+
+    if (r.rounds > 0) {  // a moved front is within the tolerance of the budget
+      EXPECT_GE(static_cast<double>(after.triangles), std::ceil(0.85 * static_cast<double>(n))) << what;
+      EXPECT_LE(static_cast<double>(after.triangles), std::floor(1.15 * static_cast<double>(n))) << what;
+    } else {
+      EXPECT_EQ(r.applied, start) << what;
+    }
+    // Never a worse minimum angle, never a larger distance (no goal given), and a worse
+    // aspect ratio only with a larger minimum angle.
+    EXPECT_GE(after.min_angle_deg, before.min_angle_deg) << what;
+    EXPECT_LE(after.hausdorff, before.hausdorff) << what;
+    if (after.min_angle_deg == before.min_angle_deg) {
+      EXPECT_LE(after.max_aspect, before.max_aspect) << what;
+    }
+    if (after.min_angle_deg > before.min_angle_deg) ++improved;
+    std::cout << "[ shape    ] " << what << ": " << before.triangles << " -> " << after.triangles
+              << " triangles, min angle " << before.min_angle_deg << " -> " << after.min_angle_deg
+              << ", aspect " << before.max_aspect << " -> " << after.max_aspect << ", distance "
+              << before.hausdorff << " -> " << after.hausdorff << "\n";
+
+    // The same call, the same front.
+    if (n == budgets.front()) {
+      EXPECT_EQ(search_front_shape(g, start, root, options).applied, r.applied) << what;
+    }
+  }
+  return improved;
+}
+
+std::vector<std::size_t> budgets_between_drain_and_root(const MtGraph& g, int count) {
+  const std::vector<UniformFront> fronts = uniform_fronts(g);
+  const double coarse = static_cast<double>(fronts.front().triangles);
+  const double fine = static_cast<double>(fronts.back().triangles);
+  std::vector<std::size_t> out;
+  for (int i = 1; i <= count; ++i) {
+    out.push_back(static_cast<std::size_t>(coarse + (fine - coarse) * i / (2.0 * (count + 1))));
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(ShapeSearch, ValidFrontsWithBetterShapeAndNoLargerDistance) {
+  int improved = 0;
+  for (const test::MtFixture* f : {&test::sphere_mt(), &test::torus_mt()}) {
+    improved += check_searches(*f, budgets_between_drain_and_root(*f->graph, 4));
+  }
+  // On these MTs the uniform front is often not the best-shaped one (measured: the minimum angle
+  // rose in 7 of the 8 searches, the distance fell in all 8).
+  EXPECT_GE(improved, 4);
+}
+
+// On a real mesh: kitten's MT from its drain to a few thousand triangles.
+TEST(ShapeSearch, KittenFrontsNearBudgets) {
+  HPDSMT_REQUIRE_DATA(path, "kitten.off");
+  const test::MtFixture& f = test::kitten_mt(path);
+  EXPECT_GE(check_searches(f, {100, 300, 800, 2000}), 3);  // measured: 4 of 4
+}
+
+TEST(ShapeSearch, RefusesBadStartsAndOptions) {
+  const test::MtFixture& f = test::sphere_mt();
+  const MtGraph& g = *f.graph;
+  const TriangleSoup root = front_mesh(f.mt, g.created(f.mt.root())).mesh;
+  const std::vector<std::uint8_t> start = extract_static(g, {.uniform_radius = 1e-300}).applied;
+  ShapeSearchOptions options;
+  options.triangles = 100;
+  EXPECT_NO_THROW((void)search_front_shape(g, start, root, options));
+  std::vector<std::uint8_t> short_start(start.begin(), start.end() - 1);
+  EXPECT_THROW((void)search_front_shape(g, short_start, root, options), InvalidArgument);
+  std::vector<std::uint8_t> no_root = start;
+  no_root[f.mt.root()] = 0;
+  EXPECT_THROW((void)search_front_shape(g, no_root, root, options), InvalidArgument);
+  std::vector<std::uint8_t> gap = start;  // a node applied without its predecessors
+  gap.assign(gap.size(), 0);
+  gap[f.mt.root()] = 1;
+  gap[g.drain() - 1] = 1;
+  ASSERT_NE(check_front(g, gap), "");
+  EXPECT_THROW((void)search_front_shape(g, gap, root, options), InvalidArgument);
+  for (const auto& bad :
+       {ShapeSearchOptions{.triangles = 0}, ShapeSearchOptions{.triangles = 100, .tolerance = 1.0},
+        ShapeSearchOptions{.triangles = 100, .tolerance = -0.1},
+        ShapeSearchOptions{.triangles = 100, .depth = 0},
+        ShapeSearchOptions{.triangles = 100, .hausdorff_goal = -1.0}}) {
+    EXPECT_THROW((void)search_front_shape(g, start, root, bad), InvalidArgument);
+  }
+}
