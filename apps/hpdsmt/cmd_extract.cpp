@@ -372,7 +372,7 @@ Runner add_extract_command(CLI::App& app) {
       ->check(positive_number());
   sub->add_option("--field", args->field,
                   "Scalar field driving the radius: mean-curvature, or a file of one value per input vertex");
-  sub->add_option("--mesh", args->mesh, "The input mesh the MT was built from (for --field; checked by hash)")
+  sub->add_option("--mesh", args->mesh, "The input mesh the MT was built from (for --field, and the shape search's reference; checked by hash)")
       ->check(CLI::ExistingFile);
   sub->add_option("--min-radius", args->min_radius, "Field: radius where the value is largest")
       ->check(positive_number());
