@@ -247,7 +247,8 @@ int run_extract(const ExtractArgs& args) {
                                  .hausdorff_goal = args.distance_goal / 100.0 * diagonal});
     e.applied = search->applied;
     e.triangles = front_triangles(graph, e.applied);
-    e.applied_nodes = static_cast<std::size_t>(std::count(e.applied.begin(), e.applied.end(), std::uint8_t{1}));
+    e.applied_nodes =
+        static_cast<std::size_t>(std::count(e.applied.begin(), e.applied.end(), std::uint8_t{1}));
     const auto measures = [&](const ShapeSearchMeasures& m) {
       return nlohmann::json{{"triangles", m.triangles},
                             {"min_angle", m.min_angle_deg},
@@ -372,7 +373,9 @@ Runner add_extract_command(CLI::App& app) {
       ->check(positive_number());
   sub->add_option("--field", args->field,
                   "Scalar field driving the radius: mean-curvature, or a file of one value per input vertex");
-  sub->add_option("--mesh", args->mesh, "The input mesh the MT was built from (for --field, and the shape search's reference; checked by hash)")
+  sub->add_option("--mesh", args->mesh,
+                  "The input mesh the MT was built from (for --field, and the shape search's reference; "
+                  "checked by hash)")
       ->check(CLI::ExistingFile);
   sub->add_option("--min-radius", args->min_radius, "Field: radius where the value is largest")
       ->check(positive_number());
@@ -395,7 +398,8 @@ Runner add_extract_command(CLI::App& app) {
       ->check(CLI::IsMember({"root", "drain"}));
   sub->add_flag("--shape-search", args->shape_search,
                 "With --triangles: search the fronts within the tolerance of N for a larger minimum angle "
-                "and smaller aspect ratio, with no larger Hausdorff distance (to --mesh, else the root front)");
+                "and smaller aspect ratio, with no larger Hausdorff distance (to --mesh, else the root "
+                "front)");
   sub->add_option("--tolerance", args->tolerance, "Shape search: triangle counts within N (1 +- T)")
       ->default_val(0.15)
       ->check(CLI::Range(0.0, 0.9));

@@ -383,7 +383,8 @@ TEST(Cli, ExtractUniformLensAndFieldMeshes) {
   EXPECT_DOUBLE_EQ(search["end"]["min_angle"].get<double>(), s["min_angle"].get<double>());
   EXPECT_GE(s["min_angle"].get<double>(), j["min_angle"].get<double>());
   EXPECT_LE(search["end"]["hausdorff"].get<double>(), search["start"]["hausdorff"].get<double>());
-  EXPECT_LE(std::abs(s["triangles"].get<double>() - static_cast<double>(budget)), 0.15 * static_cast<double>(budget));
+  EXPECT_LE(std::abs(s["triangles"].get<double>() - static_cast<double>(budget)),
+            0.15 * static_cast<double>(budget));
   EXPECT_EQ(s["closed_manifold"], true);
   EXPECT_EQ(s["genus"], 1);
   EXPECT_EQ(s["bounds"]["violating_triangles"], 0);
