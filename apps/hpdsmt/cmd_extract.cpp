@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "progress_bar.h"
 #include "hpdsmt/extract/extractor.h"
 #include "hpdsmt/extract/scalar_field.h"
 #include "hpdsmt/extract/shape_search.h"
@@ -53,6 +54,7 @@ struct ExtractArgs {
   double tolerance = 0.15;
   double distance_goal = 0.0;
   bool json = false;
+  bool quiet = false;
 };
 
 using Clock = std::chrono::steady_clock;
@@ -241,10 +243,13 @@ int run_extract(const ExtractArgs& args) {
     const TriangleSoup reference =
         to_input ? input_mesh(args, mt).to_soup() : front_mesh(mt, graph.created(mt.root())).mesh;
     const double diagonal = bounding_box_diagonal(reference);
+    ProgressBar bar(!args.quiet);
     search = search_front_shape(graph, e.applied, reference,
                                 {.triangles = *args.triangles,
                                  .tolerance = args.tolerance,
-                                 .hausdorff_goal = args.distance_goal / 100.0 * diagonal});
+                                 .hausdorff_goal = args.distance_goal / 100.0 * diagonal,
+                                 .progress = bar.callback()});
+    bar.finish();
     e.applied = search->applied;
     e.triangles = front_triangles(graph, e.applied);
     e.applied_nodes =
@@ -409,6 +414,7 @@ Runner add_extract_command(CLI::App& app) {
       ->default_val(0.0)
       ->check(non_negative_number());
   sub->add_flag("--json", args->json, "Print a JSON report on stdout");
+  sub->add_flag("-q,--quiet", args->quiet, "No progress bar (the shape search's)");
   return [args] { return run_extract(*args); };
 }
 

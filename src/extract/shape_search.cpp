@@ -368,7 +368,9 @@ ShapeSearchResult search_front_shape(const MtGraph& graph, std::span<const std::
     }
     if (!moved) break;
     ++result.rounds;
+    report_progress(options.progress, "shape search", static_cast<double>(round + 1) / options.max_rounds);
   }
+  report_progress(options.progress, "shape search", 1.0);
   result.applied = front.applied();
   result.end = {current.triangles, current.min_angle, current.max_aspect, current_distance.value};
   return result;

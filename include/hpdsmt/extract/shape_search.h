@@ -17,6 +17,7 @@
 #include "hpdsmt/extract/front.h"
 #include "hpdsmt/mesh/triangle_soup.h"
 #include "hpdsmt/metrics/hausdorff.h"
+#include "hpdsmt/util/progress.h"
 
 namespace hpdsmt {
 
@@ -42,6 +43,8 @@ struct ShapeSearchOptions {
   /// The distance measured by the search: the front sampled against the reference (with its
   /// vertices and edges) and the reference sampled against the front (area samples only).
   HausdorffOptions hausdorff{.min_samples = 20000};
+  /// Called after each round ("shape search", rounds / max_rounds) and with 1 at the end.
+  ProgressCallback progress{};
 };
 
 struct ShapeSearchMeasures {
