@@ -13,7 +13,9 @@
 #include <string>
 
 #include "hpdsmt/extract/extractor.h"
+#include "hpdsmt/extract/shape_search.h"
 #include "hpdsmt/io/load_surface.h"
+#include "hpdsmt/metrics/hausdorff.h"
 #include "hpdsmt/mt/build_mt.h"
 #include "hpdsmt/mt/hmt_file.h"
 
@@ -131,8 +133,57 @@ void dynamic_lens_step(benchmark::State& state) {
   state.counters["nodes"] = static_cast<double>(m.graph->n_nodes());
 }
 
+// The uniform front closest to a budget (what `hpdsmt extract --triangles N` extracts), beside
+// the shape search from it (`--shape-search`, distance to the root front): the cost of the
+// search against the plain extraction, and what it finds.
+void static_budget(benchmark::State& state) {
+  const Model& m = model();
+  if (!m.error.empty()) {
+    state.SkipWithError(m.error.c_str());
+    return;
+  }
+  const auto n = static_cast<std::size_t>(state.range(0));
+  std::size_t triangles = 0;
+  for (auto _ : state) {
+    const hpdsmt::UniformFront u = hpdsmt::uniform_front_for_budget(*m.graph, n);
+    const hpdsmt::Extraction e = hpdsmt::extract_static(*m.graph, {.uniform_radius = u.radius});
+    triangles = e.triangles.size();
+    benchmark::DoNotOptimize(e.triangles.data());
+  }
+  state.counters["triangles"] = static_cast<double>(triangles);
+}
+
+void shape_search(benchmark::State& state) {
+  const Model& m = model();
+  if (!m.error.empty()) {
+    state.SkipWithError(m.error.c_str());
+    return;
+  }
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const hpdsmt::TriangleSoup root = hpdsmt::front_mesh(m.mt, m.graph->created(m.mt.root())).mesh;
+  const hpdsmt::UniformFront u = hpdsmt::uniform_front_for_budget(*m.graph, n);
+  const std::vector<std::uint8_t> start = hpdsmt::extract_static(*m.graph, {.uniform_radius = u.radius}).applied;
+  hpdsmt::ShapeSearchResult r;
+  for (auto _ : state) {
+    r = hpdsmt::search_front_shape(*m.graph, start, root, {.triangles = n});
+    benchmark::DoNotOptimize(r.applied.data());
+  }
+  const double diagonal = hpdsmt::bounding_box_diagonal(root);
+  state.counters["start_triangles"] = static_cast<double>(r.start.triangles);
+  state.counters["end_triangles"] = static_cast<double>(r.end.triangles);
+  state.counters["start_min_angle"] = r.start.min_angle_deg;
+  state.counters["end_min_angle"] = r.end.min_angle_deg;
+  state.counters["start_hausdorff_pct"] = 100.0 * r.start.hausdorff / diagonal;
+  state.counters["end_hausdorff_pct"] = 100.0 * r.end.hausdorff / diagonal;
+  state.counters["rounds"] = r.rounds;
+  state.counters["chains"] = static_cast<double>(r.chains_evaluated);
+  state.counters["distances"] = static_cast<double>(r.distances_measured);
+}
+
 }  // namespace
 
+BENCHMARK(static_budget)->Arg(148)->Arg(388)->Arg(736)->Unit(benchmark::kMillisecond);
+BENCHMARK(shape_search)->Arg(148)->Arg(388)->Arg(736)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(static_full_resolution)->Unit(benchmark::kMillisecond);
 BENCHMARK(static_lens)->Unit(benchmark::kMillisecond);
 BENCHMARK(dynamic_lens_step)->Arg(200)->Arg(20)->Arg(5)->Unit(benchmark::kMicrosecond);
