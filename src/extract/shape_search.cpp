@@ -14,6 +14,7 @@
 #include "hpdsmt/geometry/aabb_tree.h"
 #include "hpdsmt/mesh/exceptions.h"
 #include "hpdsmt/metrics/triangle_quality.h"
+#include "hpdsmt/util/random.h"
 
 namespace hpdsmt {
 namespace {
@@ -194,6 +195,129 @@ struct Distance {
   Vec3 farthest{};
 };
 
+// The two-sided sampled Hausdorff distance between fronts of the MT and a fixed reference,
+// with samples fixed once: on every MT triangle (its corners, points along its edges and
+// ceil(area x density) area points, from a stream of its own), whose largest distance to the
+// reference is computed the first time the triangle is in a measured front and kept; and on
+// the reference (stratified area points), measured against each front's own tree. A chain's
+// front then costs its new triangles and one pass of the reference points over a small tree.
+class FrontDistance {
+ public:
+  FrontDistance(const MultiTriangulation& mt, const TriangleSoup& reference, const HausdorffOptions& options)
+      : mt_(mt),
+        tree_(reference),
+        seed_(options.seed),
+        include_vertices_(options.include_vertices),
+        include_edges_(options.include_edges),
+        cached_(mt.triangles.size(), -1.0),
+        where_(mt.triangles.size()) {
+    std::vector<double> cumulative(reference.triangles.size());
+    double area = 0.0;
+    for (std::size_t i = 0; i < reference.triangles.size(); ++i) {
+      const Triangle& t = reference.triangles[i];
+      area += 0.5 * norm(cross(reference.points[t[1]] - reference.points[t[0]],
+                               reference.points[t[2]] - reference.points[t[0]]));
+      cumulative[i] = area;
+    }
+    if (!(area > 0.0)) throw InvalidArgument("shape search: the reference surface has no area");
+    const auto count = static_cast<std::size_t>(
+        std::max(static_cast<double>(options.min_samples), std::ceil(options.samples_per_unit_area * area)));
+    if (count == 0) throw InvalidArgument("shape search: no distance samples asked for");
+    density_ = static_cast<double>(count) / area;
+    spacing_ = 1.0 / std::sqrt(density_);
+    Random rng(seed_, 0x5ea4c4);
+    samples_.reserve(count);
+    for (std::size_t i = 0; i < count; ++i) {  // stratified along the cumulative area
+      const double target = (static_cast<double>(i) + rng.uniform()) / static_cast<double>(count) * area;
+      const std::size_t f = std::min<std::size_t>(
+          static_cast<std::size_t>(std::lower_bound(cumulative.begin(), cumulative.end(), target) -
+                                   cumulative.begin()),
+          cumulative.size() - 1);
+      const Triangle& t = reference.triangles[f];
+      samples_.push_back(
+          point_in(reference.points[t[0]], reference.points[t[1]], reference.points[t[2]], rng));
+    }
+  }
+
+  // `triangles`: the front's MT triangles, ascending.
+  Distance measure(const std::vector<std::uint32_t>& triangles) {
+    std::vector<std::uint32_t> missing;
+    for (const std::uint32_t t : triangles) {
+      if (cached_[t] < 0.0) missing.push_back(t);
+    }
+    tbb::parallel_for(std::size_t{0}, missing.size(), [&](std::size_t i) { fill(missing[i]); });
+    Distance from_front{-1.0, {}};
+    for (const std::uint32_t t : triangles) {  // ascending: ties go to the smallest triangle
+      if (cached_[t] > from_front.value) from_front = {cached_[t], where_[t]};
+    }
+    const FrontMesh mesh = front_mesh(mt_, triangles);
+    const TriangleAabbTree front_tree(mesh.mesh);
+    constexpr std::size_t chunk = 1024;
+    std::vector<Distance> part((samples_.size() + chunk - 1) / chunk, Distance{-1.0, {}});
+    tbb::parallel_for(std::size_t{0}, part.size(), [&](std::size_t c) {
+      for (std::size_t i = c * chunk; i < std::min(samples_.size(), (c + 1) * chunk); ++i) {
+        const double d = std::sqrt(front_tree.closest_point(samples_[i]).squared_distance);
+        if (d > part[c].value) part[c] = {d, samples_[i]};
+      }
+    });
+    Distance to_front{-1.0, {}};
+    for (const Distance& d : part) {
+      if (d.value > to_front.value) to_front = d;
+    }
+    return from_front.value >= to_front.value ? from_front : to_front;
+  }
+
+ private:
+  static Vec3 point_in(const Vec3& a, const Vec3& b, const Vec3& c, Random& rng) {
+    const double s = std::sqrt(rng.uniform());
+    const double r = rng.uniform();
+    return a * (1.0 - s) + b * (s * (1.0 - r)) + c * (s * r);
+  }
+
+  void fill(std::uint32_t t) {
+    const auto& v = mt_.triangles[t].vertices;
+    const Vec3& a = mt_.samples[v[0]].position;
+    const Vec3& b = mt_.samples[v[1]].position;
+    const Vec3& c = mt_.samples[v[2]].position;
+    double best = -1.0;
+    Vec3 where{};
+    const auto probe = [&](const Vec3& q) {
+      const double d = std::sqrt(tree_.closest_point(q).squared_distance);
+      if (d > best) {
+        best = d;
+        where = q;
+      }
+    };
+    if (include_vertices_) {
+      probe(a);
+      probe(b);
+      probe(c);
+    }
+    if (include_edges_) {
+      for (const auto& [p, q] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) {
+        const auto k = static_cast<std::size_t>(std::ceil(distance(p, q) / spacing_));
+        for (std::size_t i = 1; i < k; ++i)
+          probe(p + (q - p) * (static_cast<double>(i) / static_cast<double>(k)));
+      }
+    }
+    Random rng(seed_, t);
+    const double area = 0.5 * norm(cross(b - a, c - a));
+    const auto k = static_cast<std::size_t>(std::max(1.0, std::ceil(area * density_)));
+    for (std::size_t i = 0; i < k; ++i) probe(point_in(a, b, c, rng));
+    where_[t] = where;
+    cached_[t] = best;
+  }
+
+  const MultiTriangulation& mt_;
+  TriangleAabbTree tree_;
+  std::uint64_t seed_;
+  bool include_vertices_, include_edges_;
+  double density_ = 0.0, spacing_ = 0.0;
+  std::vector<Vec3> samples_;   // on the reference
+  std::vector<double> cached_;  // per MT triangle: the largest distance of its samples, or -1
+  std::vector<Vec3> where_;     // ... and where it is
+};
+
 }  // namespace
 
 ShapeSearchResult search_front_shape(const MtGraph& graph, std::span<const std::uint8_t> start,
@@ -228,20 +352,12 @@ ShapeSearchResult search_front_shape(const MtGraph& graph, std::span<const std::
                       }
                     });
 
-  const TriangleAabbTree reference_tree(reference);
-  HausdorffOptions area_only = options.hausdorff;
-  area_only.include_vertices = false;
-  area_only.include_edges = false;
+  FrontDistance distances(mt, reference, options.hausdorff);
   ShapeSearchResult result;
   MovingFront front(graph, start, angle, aspect);
   const auto measure_distance = [&] {
     ++result.distances_measured;
-    const FrontMesh mesh = front_mesh(mt, front.triangles());
-    const OneSidedDistance from_front =
-        one_sided_hausdorff_distance(mesh.mesh, reference_tree, options.hausdorff);
-    const OneSidedDistance to_front = one_sided_hausdorff_distance(reference, mesh.mesh, area_only);
-    return from_front.max >= to_front.max ? Distance{from_front.max, from_front.max_location}
-                                          : Distance{to_front.max, to_front.max_location};
+    return distances.measure(front.triangles());
   };
 
   const std::size_t n = options.triangles;

@@ -40,8 +40,11 @@ struct ShapeSearchOptions {
   /// nearest the farthest point when that brings the distance down without a worse minimum
   /// angle or aspect ratio.
   double hausdorff_goal = 0.0;
-  /// The distance measured by the search: the front sampled against the reference (with its
-  /// vertices and edges) and the reference sampled against the front (area samples only).
+  /// The distance measured by the search, two-sided, with samples fixed once: on each MT
+  /// triangle (its corners and edge points when include_vertices / include_edges, and area
+  /// points at min_samples / the reference's area; each triangle's largest distance to the
+  /// reference is kept once computed) and min_samples stratified area points on the
+  /// reference, measured against each front. `seed` seeds the points.
   HausdorffOptions hausdorff{.min_samples = 20000};
   /// Called after each round ("shape search", rounds / max_rounds) and with 1 at the end.
   ProgressCallback progress{};
