@@ -369,8 +369,9 @@ ShapeSearchResult search_front_shape(const MtGraph& graph, std::span<const std::
   const auto gap = [&](std::size_t c) { return c > n ? c - n : n - c; };
   constexpr double eps = 1e-9;
   const auto better_shape = [&](const Measures& a, const Measures& b) {
+    // (Never a smaller minimum angle, not even by eps.)
     return a.min_angle > b.min_angle + eps ||
-           (a.min_angle > b.min_angle - eps && a.max_aspect < b.max_aspect - eps);
+           (a.min_angle >= b.min_angle && a.max_aspect < b.max_aspect - eps);
   };
 
   Measures current = front.measures();
