@@ -401,18 +401,20 @@ Runner add_extract_command(CLI::App& app) {
                   "Static walk from the root (coarsen) or the drain (refine); same result")
       ->default_val("root")
       ->check(CLI::IsMember({"root", "drain"}));
-  sub->add_flag("--shape-search", args->shape_search,
+  auto* shape_search = sub->add_flag("--shape-search", args->shape_search,
                 "With --triangles: search the fronts within the tolerance of N for a larger minimum angle "
                 "and smaller aspect ratio, with no larger Hausdorff distance (to --mesh, else the root "
                 "front)");
   sub->add_option("--tolerance", args->tolerance, "Shape search: triangle counts within N (1 +- T)")
       ->default_val(0.15)
-      ->check(CLI::Range(0.0, 0.9));
+      ->check(CLI::Range(0.0, 0.9))
+      ->needs(shape_search);
   sub->add_option("--distance-goal", args->distance_goal,
                   "Shape search: Hausdorff distance (% of the reference's diagonal) that shape steps may "
                   "reach and distance steps stop at; 0: never larger, reduced while the shape allows")
       ->default_val(0.0)
-      ->check(non_negative_number());
+      ->check(non_negative_number())
+      ->needs(shape_search);
   sub->add_flag("--json", args->json, "Print a JSON report on stdout");
   sub->add_flag("-q,--quiet", args->quiet, "No progress bar (the shape search's)");
   return [args] { return run_extract(*args); };

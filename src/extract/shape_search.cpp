@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -167,11 +168,15 @@ class MovingFront {
     applied_[x] = apply ? 1 : 0;
     const auto leave = apply ? graph_.floor(x) : graph_.created(x);
     const auto join = apply ? graph_.created(x) : graph_.floor(x);
+    // (On a consistent MT every triangle that leaves is alive and every one that joins is not;
+    // the checks keep the count right even on one whose arcs disagree with the triangles.)
     for (const std::uint32_t t : leave) {
+      if (alive_[t] == 0) continue;
       alive_[t] = 0;
       --count_;
     }
     for (const std::uint32_t t : join) {
+      if (alive_[t] != 0) continue;
       alive_[t] = 1;
       ++count_;
       added_.push_back(t);
@@ -220,11 +225,16 @@ class FrontDistance {
       cumulative[i] = area;
     }
     if (!(area > 0.0)) throw InvalidArgument("shape search: the reference surface has no area");
-    const auto count = static_cast<std::size_t>(
-        std::max(static_cast<double>(options.min_samples), std::ceil(options.samples_per_unit_area * area)));
-    if (count == 0) throw InvalidArgument("shape search: no distance samples asked for");
+    const double wanted =
+        std::max(static_cast<double>(options.min_samples), std::ceil(options.samples_per_unit_area * area));
+    if (!(wanted >= 1.0 && wanted <= 1e8)) {
+      throw InvalidArgument("shape search: the distance needs 1 to 10^8 samples on the reference");
+    }
+    const auto count = static_cast<std::size_t>(wanted);
     density_ = static_cast<double>(count) / area;
     spacing_ = 1.0 / std::sqrt(density_);
+    // The reference's stream; a triangle's is its index (the same stream as triangle 0x5ea4c4's own
+    // would only correlate those two point sets, not bias either).
     Random rng(seed_, 0x5ea4c4);
     samples_.reserve(count);
     for (std::size_t i = 0; i < count; ++i) {  // stratified along the cumulative area
@@ -330,6 +340,11 @@ ShapeSearchResult search_front_shape(const MtGraph& graph, std::span<const std::
       options.measured_per_round == 0 || options.max_rounds < 0) {
     throw InvalidArgument("shape search: depth, choices and measured candidates must be at least 1");
   }
+  // A round evaluates about 2 first_choices (2 later_choices)^(depth - 1) chains.
+  if (options.depth > 10 || options.first_choices > 64 || options.later_choices > 8) {
+    throw InvalidArgument(
+        "shape search: depth at most 10, first choices at most 64, later choices at most 8");
+  }
   if (!(options.hausdorff_goal >= 0.0)) throw InvalidArgument("shape search: the distance goal must be >= 0");
   if (start.size() != graph.n_nodes())
     throw InvalidArgument("shape search: the start front has the wrong size");
@@ -361,8 +376,11 @@ ShapeSearchResult search_front_shape(const MtGraph& graph, std::span<const std::
   };
 
   const std::size_t n = options.triangles;
-  const auto lo = static_cast<std::size_t>(std::ceil(static_cast<double>(n) * (1.0 - options.tolerance)));
-  const auto hi = static_cast<std::size_t>(std::floor(static_cast<double>(n) * (1.0 + options.tolerance)));
+  // (The epsilon keeps an exact product, 100 x 1.15, from rounding below its integer.)
+  const auto lo =
+      static_cast<std::size_t>(std::ceil(static_cast<double>(n) * (1.0 - options.tolerance) - 1e-9));
+  const auto hi =
+      static_cast<std::size_t>(std::floor(static_cast<double>(n) * (1.0 + options.tolerance) + 1e-9));
   // Chains may pass through counts this far outside the range on their way back into it.
   const std::size_t slack = std::max<std::size_t>(8, hi - lo);
   const auto in_range = [&](std::size_t c) { return c >= lo && c <= hi; };
@@ -443,7 +461,10 @@ ShapeSearchResult search_front_shape(const MtGraph& graph, std::span<const std::
       std::vector<std::pair<double, std::uint32_t>> near;
       for (std::uint32_t j = 1; j < graph.drain(); ++j) {
         if (front.applied()[j] != 0) {
-          near.emplace_back(distance(graph.position(j), current_distance.farthest) / graph.radius(j), j);
+          const double r = graph.radius(j);
+          near.emplace_back(r > 0.0 ? distance(graph.position(j), current_distance.farthest) / r
+                                    : std::numeric_limits<double>::infinity(),
+                            j);
         }
       }
       // (Most of the nearest are fine samples whose return refines far too much: up to
@@ -461,9 +482,14 @@ ShapeSearchResult search_front_shape(const MtGraph& graph, std::span<const std::
         const Measures m = front.measures();
         if (in_range(m.triangles)) ++tried;
         // With a goal, the distance comes first until it is reached: the shape may get worse
-        // (never beyond the bounds every front keeps); without one it may not.
+        // than the current front's, but never worse than the start's (a minimum angle at least
+        // the start's, and a maximum aspect ratio at most the start's unless the angle rose);
+        // without a goal it may not get worse than the current front's.
         const bool shape_kept = m.min_angle >= current.min_angle && m.max_aspect <= current.max_aspect;
-        if (in_range(m.triangles) && (shape_kept || options.hausdorff_goal > 0.0)) {
+        const bool start_kept =
+            m.min_angle >= result.start.min_angle_deg &&
+            (m.min_angle > result.start.min_angle_deg || m.max_aspect <= result.start.max_aspect);
+        if (in_range(m.triangles) && (shape_kept || (options.hausdorff_goal > 0.0 && start_kept))) {
           const Distance d = measure_distance();
           const bool closer = best ? d.value < best->second.value ||
                                          (d.value == best->second.value && better_shape(m, best_m))

@@ -458,6 +458,7 @@ TEST(Cli, ExtractRefusesBrokenModelsAndBadOptions) {
   for (const std::string& usage : {std::string("--level 2 --radius 0.5"), std::string("--triangles -4"),
                                    std::string("--triangles 50 --shape-search --tolerance 2"),
                                    std::string("--triangles 50 --shape-search --distance-goal -1"),
+                                   std::string("--triangles 50 --tolerance 0.1"),
                                    std::string("--radius 0"), std::string("--start middle --level 2"),
                                    std::string("--lens-box 0,0,0,1,1,1 --lens-sphere 0,0,0,1 --lens-radius 1")}) {
     r = run("extract " + m + " " + usage);

@@ -7,6 +7,7 @@
 #include "hpdsmt/extract/shape_search.h"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <cmath>
@@ -134,6 +135,51 @@ TEST(ShapeSearch, KittenFrontsNearBudgets) {
   EXPECT_GE(check_searches(f, {100, 300, 800, 2000}), 3);  // measured: 4 of 4
 }
 
+// With a distance goal the distance steps may take a front worse in shape than the current one,
+// never worse than the start's; the distance ends at most max(goal, start). The same front with
+// one thread as with all.
+TEST(ShapeSearch, WithAGoalNeverWorseThanTheStart) {
+  const test::MtFixture& f = test::torus_mt();
+  const MtGraph& g = *f.graph;
+  const TriangleSoup root = front_mesh(f.mt, g.created(f.mt.root())).mesh;
+  for (const std::size_t n : budgets_between_drain_and_root(g, 2)) {
+    const std::string what = f.name + " budget " + std::to_string(n);
+    const UniformFront u = uniform_front_for_budget(g, n);
+    const std::vector<std::uint8_t> start = extract_static(g, {.uniform_radius = u.radius}).applied;
+    ShapeSearchOptions options;
+    options.triangles = n;
+    options.hausdorff.min_samples = 4000;
+    ShapeSearchOptions measure_only = options;
+    measure_only.max_rounds = 0;
+    const double start_distance = search_front_shape(g, start, root, measure_only).start.hausdorff;
+    options.hausdorff_goal = 0.5 * start_distance;  // out of reach: the distance steps run every round
+    const ShapeSearchResult r = search_front_shape(g, start, root, options);
+    EXPECT_EQ(check_front(g, r.applied), "") << what;
+    test::expect_good_front(f, test::front_by_definition(f.mt, r.applied), what);
+    const ShapeSearchMeasures after = measure(g, r.applied, root, options.hausdorff);
+    EXPECT_DOUBLE_EQ(after.min_angle_deg, r.end.min_angle_deg) << what;
+    EXPECT_GE(after.min_angle_deg, r.start.min_angle_deg) << what;
+    if (after.min_angle_deg == r.start.min_angle_deg) {
+      EXPECT_LE(after.max_aspect, r.start.max_aspect) << what;
+    }
+    EXPECT_LE(r.end.hausdorff, std::max(options.hausdorff_goal, r.start.hausdorff)) << what;
+    if (r.rounds > 0) {
+      EXPECT_GE(static_cast<double>(after.triangles), std::ceil(0.85 * static_cast<double>(n))) << what;
+      EXPECT_LE(static_cast<double>(after.triangles), std::floor(1.15 * static_cast<double>(n))) << what;
+    }
+    std::vector<std::uint8_t> one_thread;
+    {
+      const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+      one_thread = search_front_shape(g, start, root, options).applied;
+    }
+    EXPECT_EQ(one_thread, r.applied) << what;
+    std::cout << "[ shape    ] " << what << " with a goal: min angle " << r.start.min_angle_deg << " -> "
+              << r.end.min_angle_deg << ", aspect " << r.start.max_aspect << " -> " << r.end.max_aspect
+              << ", distance " << r.start.hausdorff << " -> " << r.end.hausdorff << ", " << r.rounds
+              << " rounds\n";
+  }
+}
+
 TEST(ShapeSearch, RefusesBadStartsAndOptions) {
   const test::MtFixture& f = test::sphere_mt();
   const MtGraph& g = *f.graph;
@@ -156,7 +202,12 @@ TEST(ShapeSearch, RefusesBadStartsAndOptions) {
   for (const auto& bad :
        {ShapeSearchOptions{.triangles = 0}, ShapeSearchOptions{.triangles = 100, .tolerance = 1.0},
         ShapeSearchOptions{.triangles = 100, .tolerance = -0.1},
-        ShapeSearchOptions{.triangles = 100, .depth = 0},
+        ShapeSearchOptions{.triangles = 100, .depth = 0}, ShapeSearchOptions{.triangles = 100, .depth = 11},
+        ShapeSearchOptions{.triangles = 100, .first_choices = 0},
+        ShapeSearchOptions{.triangles = 100, .later_choices = 9},
+        ShapeSearchOptions{.triangles = 100, .max_rounds = -1},
+        ShapeSearchOptions{.triangles = 100, .measured_per_round = 0},
+        ShapeSearchOptions{.triangles = 100, .hausdorff = {.min_samples = 0}},
         ShapeSearchOptions{.triangles = 100, .hausdorff_goal = -1.0}}) {
     EXPECT_THROW((void)search_front_shape(g, start, root, bad), InvalidArgument);
   }

@@ -29,16 +29,19 @@ struct ShapeSearchOptions {
   /// needs with it. A chain is up to `depth` moves, each on one of the worst triangles of the
   /// front the chain has reached so far (`first_choices` of them for the first move,
   /// `later_choices` for the others); chains are followed while they have not improved yet.
-  int depth = 5;
-  std::size_t first_choices = 8;
-  std::size_t later_choices = 2;
+  int depth = 5;                   ///< 1..10
+  std::size_t first_choices = 8;   ///< 1..64
+  std::size_t later_choices = 2;   ///< 1..8
   int max_rounds = 200;                 ///< rounds of (shape step, distance step)
   std::size_t measured_per_round = 12;  ///< best chains of a shape step whose distance is measured
   /// Distance goal, in the reference's units. A shape step takes the best chain whose
   /// Hausdorff distance to the reference is at most max(goal, the current distance); while the
   /// distance is above the goal (always, with 0), a distance step puts back one of the samples
   /// nearest the farthest point when that brings the distance down without a worse minimum
-  /// angle or aspect ratio.
+  /// angle or aspect ratio (with a goal > 0: without a shape worse than the start's, i.e. a
+  /// minimum angle at least the start's and, unless it is larger, an aspect ratio at most the
+  /// start's). Either way the end front's shape is never worse than the start's in that sense;
+  /// its distance is at most max(goal, the start's).
   double hausdorff_goal = 0.0;
   /// The distance measured by the search, two-sided, with samples fixed once: on each MT
   /// triangle (its corners and edge points when include_vertices / include_edges, and area
