@@ -55,6 +55,14 @@ const Model& model() {
   return *m;
 }
 
+// The model, or nullptr with the benchmark skipped (and why) when it could not be loaded.
+const Model* loaded_model(benchmark::State& state) {
+  const Model& m = model();
+  if (m.error.empty()) return &m;
+  state.SkipWithError(m.error.c_str());
+  return nullptr;
+}
+
 // A box lens of a tenth of the diagonal at the finest resolution, centred at parameter s in
 // [0, 1] along the bounding box diagonal; the rest at the drain's resolution.
 hpdsmt::ExtractionFilter lens_filter(const Model& m, double s) {
@@ -69,11 +77,9 @@ hpdsmt::ExtractionFilter lens_filter(const Model& m, double s) {
 }
 
 void static_full_resolution(benchmark::State& state) {
-  const Model& m = model();
-  if (!m.error.empty()) {
-    state.SkipWithError(m.error.c_str());
-    return;
-  }
+  const Model* loaded = loaded_model(state);
+  if (loaded == nullptr) return;
+  const Model& m = *loaded;
   std::size_t triangles = 0;
   for (auto _ : state) {
     const hpdsmt::Extraction e = hpdsmt::extract_static(*m.graph, {.uniform_radius = 1e-12});
@@ -86,11 +92,9 @@ void static_full_resolution(benchmark::State& state) {
 }
 
 void static_lens(benchmark::State& state) {
-  const Model& m = model();
-  if (!m.error.empty()) {
-    state.SkipWithError(m.error.c_str());
-    return;
-  }
+  const Model* loaded = loaded_model(state);
+  if (loaded == nullptr) return;
+  const Model& m = *loaded;
   std::size_t triangles = 0;
   int step = 0;
   for (auto _ : state) {
@@ -104,11 +108,9 @@ void static_lens(benchmark::State& state) {
 // One update per iteration: the lens moves by 1/steps of its path (steps = the argument; 200
 // is a fraction of the lens size, 5 jumps by more than its size).
 void dynamic_lens_step(benchmark::State& state) {
-  const Model& m = model();
-  if (!m.error.empty()) {
-    state.SkipWithError(m.error.c_str());
-    return;
-  }
+  const Model* loaded = loaded_model(state);
+  if (loaded == nullptr) return;
+  const Model& m = *loaded;
   hpdsmt::DynamicExtractor dyn(*m.graph, lens_filter(m, 0.0));
   std::size_t changed = 0, tested = 0, flipped = 0;
   int step = 0;
@@ -137,11 +139,9 @@ void dynamic_lens_step(benchmark::State& state) {
 // the shape search from it (`--shape-search`, distance to the root front): the cost of the
 // search against the plain extraction, and what it finds.
 void static_budget(benchmark::State& state) {
-  const Model& m = model();
-  if (!m.error.empty()) {
-    state.SkipWithError(m.error.c_str());
-    return;
-  }
+  const Model* loaded = loaded_model(state);
+  if (loaded == nullptr) return;
+  const Model& m = *loaded;
   const auto n = static_cast<std::size_t>(state.range(0));
   std::size_t triangles = 0;
   for (auto _ : state) {
@@ -154,11 +154,9 @@ void static_budget(benchmark::State& state) {
 }
 
 void shape_search(benchmark::State& state) {
-  const Model& m = model();
-  if (!m.error.empty()) {
-    state.SkipWithError(m.error.c_str());
-    return;
-  }
+  const Model* loaded = loaded_model(state);
+  if (loaded == nullptr) return;
+  const Model& m = *loaded;
   const auto n = static_cast<std::size_t>(state.range(0));
   const hpdsmt::TriangleSoup root = hpdsmt::front_mesh(m.mt, m.graph->created(m.mt.root())).mesh;
   const hpdsmt::UniformFront u = hpdsmt::uniform_front_for_budget(*m.graph, n);

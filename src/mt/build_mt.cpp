@@ -901,7 +901,9 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     }
     dense.reserve(2 * v, 2 * e, 2 * f);
   }
-  for (int step = 0; step < options.dense_subdivisions; ++step) (void)sqrt3_subdivide(dense, /*record_parents=*/false);
+  for (int step = 0; step < options.dense_subdivisions; ++step) {
+    (void)sqrt3_subdivide(dense, /*record_parents=*/false);
+  }
   stats.dense_vertices = dense.n_vertices();
   stats.dense_triangles = dense.n_faces();
   // Dense vertices in Morton order (the samples too: proxy p is dense vertex proxy_vertex[p]),
