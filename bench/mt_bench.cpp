@@ -332,6 +332,7 @@ void hpdsmt_child(const MeshCase& c, Reporter& out) {
   out.set("input_triangles", mesh.n_faces());
   SamplingOptions sampling_options;  // ratio 0.95, seed 1, budget 20 x vertices
   sampling_options.void_filling = g_void_filling;
+  sampling_options.count_misplaced_pairs = false;  // as `hpdsmt build`: a diagnostic the MT does not read
   BuildOptions build_options;  // shape bound on, two sqrt3 steps
   if (g_max_finest_samples > 0) {
     // Untimed: would the default finest radius exceed the cap?

@@ -97,11 +97,14 @@ bool load(benchmark::State& state, const MeshCase& c, TriangleMesh& mesh) {
 // grades level 1 with beta = +inf, i.e. over all pairs of its samples, which took 157 s and
 // 1.1 GB for 7.8k samples on bunny00 (r = 4 r_h) and ran out of memory at 2 r_h. The finest
 // level's own time (finest_level_s) is reported instead.
-void BM_Hierarchy(benchmark::State& state, MeshCase c, VoidFilling filling) {
+// `misplaced_pairs`: count them per level, a diagnostic of `hpdsmt sample` (on by default);
+// `hpdsmt build` samples without it, the same samples.
+void BM_Hierarchy(benchmark::State& state, MeshCase c, VoidFilling filling, bool misplaced_pairs) {
   TriangleMesh mesh;
   if (!load(state, c, mesh)) return;
   SamplingOptions options;  // ratio 0.95, seed 1, budget 20 x vertices
   options.void_filling = filling;
+  options.count_misplaced_pairs = misplaced_pairs;
   if (c.target_samples != 0) options.finest_radius = finest_radius_for(mesh, c);
   reset_peak_rss();
   const double rss_start = status_mb("VmRSS");
@@ -201,19 +204,23 @@ void BM_EuclideanDartThrowing(benchmark::State& state, MeshCase c) {
   state.counters["rss_start_mb"] = rss_start;
 }
 
-BENCHMARK_CAPTURE(BM_Hierarchy, bunny00, kBunny, VoidFilling::fragments)
+BENCHMARK_CAPTURE(BM_Hierarchy, bunny00, kBunny, VoidFilling::fragments, true)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3)
     ->UseRealTime();
-BENCHMARK_CAPTURE(BM_Hierarchy, bunny00_exact_voids, kBunny, VoidFilling::exact)
+BENCHMARK_CAPTURE(BM_Hierarchy, bunny00_as_built, kBunny, VoidFilling::fragments, false)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3)
     ->UseRealTime();
-BENCHMARK_CAPTURE(BM_Hierarchy, igea, kIgea, VoidFilling::fragments)
+BENCHMARK_CAPTURE(BM_Hierarchy, bunny00_exact_voids, kBunny, VoidFilling::exact, true)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Hierarchy, igea, kIgea, VoidFilling::fragments, true)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(2)
     ->UseRealTime();
-BENCHMARK_CAPTURE(BM_Hierarchy, igea_exact_voids, kIgea, VoidFilling::exact)
+BENCHMARK_CAPTURE(BM_Hierarchy, igea_exact_voids, kIgea, VoidFilling::exact, true)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(2)
     ->UseRealTime();

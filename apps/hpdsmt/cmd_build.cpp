@@ -42,6 +42,8 @@ int run_build(BuildArgs& args) {
   }
   ProgressBar bar(!args.quiet);
   args.sampling.progress = bar.callback();
+  // The misplaced pairs are a diagnostic of `hpdsmt sample`; nothing of the MT reads them.
+  args.sampling.count_misplaced_pairs = false;
   args.build.progress = bar.callback();
   (void)reset_peak_rss();
   const SamplingResult sampling =

@@ -11,24 +11,13 @@ namespace hpdsmt {
 
 namespace {
 
-// Squared distance from p to the segment's nearest point as point_segment_distance computes
-// it: point_segment_distance(p, a, b) == std::sqrt(segment_distance2(p, a, b)) exactly.
-[[gnu::always_inline]] inline double segment_distance2(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const Vec3 ab = b - a;
-  const double len2 = squared_norm(ab);
-  double t = len2 > 0.0 ? dot(p - a, ab) / len2 : 0.0;
-  t = std::clamp(t, 0.0, 1.0);
-  return squared_distance(p, a + ab * t);
-}
+using neighborhood_detail::above;
+using neighborhood_detail::below;
+using neighborhood_detail::segment_distance2;
 
 [[gnu::always_inline]] inline double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
   return std::sqrt(segment_distance2(p, a, b));
 }
-
-// Margins around r^2 outside which sqrt(d2) < r is decided without the square root (the
-// rounding of d2 vs r^2 is some 1e-16 relative); inside them the exact test decides.
-constexpr double below = 1.0 - 1e-9;
-constexpr double above = 1.0 + 1e-9;
 
 }  // namespace
 
@@ -111,32 +100,11 @@ bool NeighborhoodQuery::next_generation() {
 
 const std::vector<std::uint32_t>& NeighborhoodQuery::faces_within(const Vec3& center, std::uint32_t start_face,
                                                                   double radius) {
-  next_generation();
-  const FaceAdjacency::Record* faces = adjacency_->faces.data();
-  Mark* marks = marks_.data();
-  const double r2_in = radius * radius * below;
-  const double r2_out = radius * radius * above;
   faces_.clear();
-  stack_.clear();
-  marks[start_face].stamp = generation_;
-  faces_.push_back(start_face);
-  stack_.push_back(start_face);
-  while (!stack_.empty()) {
-    const std::uint32_t f = stack_.back();
-    stack_.pop_back();
-    const FaceAdjacency::Record& rec = faces[f];
-    for (std::uint32_t k = 0; k < 3; ++k) {
-      const std::uint32_t g = rec.neighbor[k];
-      if (g != Face::invalid_index && marks[g].stamp != generation_) {
-        const double d2 = segment_distance2(center, rec.corner[k], rec.corner[k == 2 ? 0 : k + 1]);
-        if (d2 < r2_in || (d2 <= r2_out && std::sqrt(d2) < radius)) {
-          marks[g].stamp = generation_;
-          faces_.push_back(g);
-          stack_.push_back(g);
-        }
-      }
-    }
-  }
+  first_within(center, start_face, radius, [this](std::uint32_t g) {
+    faces_.push_back(g);
+    return false;
+  });
   return faces_;
 }
 

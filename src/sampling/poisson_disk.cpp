@@ -1113,12 +1113,18 @@ class LevelSampler {
   std::uint32_t blocking_sample(std::uint32_t face, const Vec3& x, NeighborhoodQuery& query) const {
     // N_r(x) lies in the ball B(x, r): without a sample there, no flood is needed.
     if (!grid_.any_within(x, radius_, pos_)) return Vertex::invalid_index;
-    for (std::uint32_t g : query.faces_within(x, face, radius_)) {
+    // The first such sample of faces_within's order, the flood ending there.
+    std::uint32_t found = Vertex::invalid_index;
+    query.first_within(x, face, radius_, [&](std::uint32_t g) {
       for (std::uint32_t s : samples_in_face_[g]) {
-        if (squared_distance(samples_[s].position, x) < radius2_) return s;
+        if (squared_distance(samples_[s].position, x) < radius2_) {
+          found = s;
+          return true;
+        }
       }
-    }
-    return Vertex::invalid_index;
+      return false;
+    });
+    return found;
   }
 
   // When the radius exceeds the local feature size, N_r is not symmetric: a point x may lie

@@ -142,6 +142,50 @@ TEST(LocalizedNeighborhood, ThinWallSeparatesTheTwoSides) {
   }
 }
 
+// first_within stops at the first face of faces_within's order that passes its test, and
+// says so when none does: the blocked test's early stop must find the sample the whole
+// neighbourhood's scan would.
+TEST(LocalizedNeighborhood, FirstWithinIsTheFirstOfFacesWithin) {
+  const TriangleMesh mesh = TriangleMesh::from_soup(icosphere(3));
+  NeighborhoodQuery query(mesh);
+  NeighborhoodQuery other(mesh);
+  const auto pts = dense_test_points(mesh, 200, 11);
+  std::size_t found = 0;
+  std::size_t none = 0;
+  for (const double r : {0.05, 0.4, 1.5}) {
+    for (std::uint32_t k = 0; k < pts.size(); ++k) {
+      const SurfacePoint p = pts[k];
+      const Vec3 c = position(mesh, p);
+      const std::vector<std::uint32_t> all = query.faces_within(c, p.face, r);
+      // Faces whose index has residue k mod 7 "pass"; now and then none of N_r(c) does.
+      const auto pass = [&](std::uint32_t f) { return f % 7 == k % 7; };
+      std::uint32_t expected = Face::invalid_index;
+      for (const std::uint32_t f : all) {
+        if (pass(f)) {
+          expected = f;
+          break;
+        }
+      }
+      std::size_t visited = 0;
+      const std::uint32_t got = other.first_within(c, p.face, r, [&](std::uint32_t f) {
+        ++visited;
+        return pass(f);
+      });
+      ASSERT_EQ(got, expected) << "r " << r << " point " << k;
+      if (got == Face::invalid_index) {
+        EXPECT_EQ(visited, all.size());
+        ++none;
+      } else {
+        // The faces visited are faces_within's up to the one found.
+        EXPECT_EQ(all[visited - 1], got);
+        ++found;
+      }
+    }
+  }
+  EXPECT_GT(found, 0u);
+  EXPECT_GT(none, 0u);
+}
+
 // The entry radii against a plain Bellman-Ford relaxation of their definition: e(start) = 0,
 // e(g) = min over neighbours f of max(e(f), distance from the centre to the shared edge),
 // kept below the limit. min and max round nothing, so the values must agree bit for bit, as

@@ -14,7 +14,9 @@
 // inflating neighbourhood first reaches q (used for grading, §6.3).
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <utility>
@@ -26,6 +28,25 @@ namespace hpdsmt {
 
 /// Distance from p to the segment [a, b].
 double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b);
+
+namespace neighborhood_detail {
+
+/// Squared distance from p to the segment's nearest point as point_segment_distance computes
+/// it: point_segment_distance(p, a, b) == std::sqrt(segment_distance2(p, a, b)) exactly.
+[[gnu::always_inline]] inline double segment_distance2(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double len2 = squared_norm(ab);
+  double t = len2 > 0.0 ? dot(p - a, ab) / len2 : 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  return squared_distance(p, a + ab * t);
+}
+
+/// Margins around r^2 outside which sqrt(d2) < r is decided without the square root (the
+/// rounding of d2 vs r^2 is some 1e-16 relative); inside them the exact test decides.
+inline constexpr double below = 1.0 - 1e-9;
+inline constexpr double above = 1.0 + 1e-9;
+
+}  // namespace neighborhood_detail
 
 /// Flat face adjacency of a mesh for the floods, in a numbering of its own: record i is mesh
 /// face order[i] (the identity without `order`), and for its k-th halfedge h (from
@@ -59,6 +80,11 @@ class NeighborhoodQuery {
   /// Faces of N_r(center), center being a point of `start_face`; flood order, start first.
   /// The reference stays valid until the next query.
   const std::vector<std::uint32_t>& faces_within(const Vec3& center, std::uint32_t start_face, double radius);
+
+  /// The first face of faces_within's order for which `stop(face)` holds, the flood going no
+  /// further; Face::invalid_index when there is none.
+  template <class Stop>
+  std::uint32_t first_within(const Vec3& center, std::uint32_t start_face, double radius, Stop&& stop);
 
   /// For each face reached with entry radius < limit: (face, entry radius), the start face
   /// first, with 0. The entry radius of a face is the smallest r for which N_r(center) meets
@@ -94,5 +120,38 @@ class NeighborhoodQuery {
   using HeapItem = std::pair<double, std::uint32_t>;
   std::vector<HeapItem> heap_;
 };
+
+template <class Stop>
+std::uint32_t NeighborhoodQuery::first_within(const Vec3& center, std::uint32_t start_face, double radius,
+                                              Stop&& stop) {
+  next_generation();
+  const FaceAdjacency::Record* faces = adjacency_->faces.data();
+  Mark* marks = marks_.data();
+  const double r2_in = radius * radius * neighborhood_detail::below;
+  const double r2_out = radius * radius * neighborhood_detail::above;
+  stack_.clear();
+  marks[start_face].stamp = generation_;
+  if (stop(start_face)) return start_face;
+  stack_.push_back(start_face);
+  while (!stack_.empty()) {
+    const std::uint32_t f = stack_.back();
+    stack_.pop_back();
+    const FaceAdjacency::Record& rec = faces[f];
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      const std::uint32_t g = rec.neighbor[k];
+      if (g != Face::invalid_index && marks[g].stamp != generation_) {
+        const Vec3& a = rec.corner[k];
+        const Vec3& b = rec.corner[k == 2 ? 0 : k + 1];
+        const double d2 = neighborhood_detail::segment_distance2(center, a, b);
+        if (d2 < r2_in || (d2 <= r2_out && std::sqrt(d2) < radius)) {
+          marks[g].stamp = generation_;
+          if (stop(g)) return g;
+          stack_.push_back(g);
+        }
+      }
+    }
+  }
+  return Face::invalid_index;
+}
 
 }  // namespace hpdsmt
