@@ -13,6 +13,7 @@
 #include <string>
 
 #include "hpdsmt/extract/extractor.h"
+#include "hpdsmt/extract/distance_search.h"
 #include "hpdsmt/extract/shape_search.h"
 #include "hpdsmt/io/load_surface.h"
 #include "hpdsmt/metrics/hausdorff.h"
@@ -178,10 +179,34 @@ void shape_search(benchmark::State& state) {
   state.counters["distances"] = static_cast<double>(r.distances_measured);
 }
 
+// The distance search for a budget (docs/extraction.md, "Distance search"): its time against
+// the shape search's and the plain extraction's above, and what it finds.
+void distance_search(benchmark::State& state) {
+  const Model* loaded = loaded_model(state);
+  if (loaded == nullptr) return;
+  const Model& m = *loaded;
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const hpdsmt::TriangleSoup root = hpdsmt::front_mesh(m.mt, m.graph->created(m.mt.root())).mesh;
+  hpdsmt::DistanceSearchResult r;
+  for (auto _ : state) {
+    r = hpdsmt::search_front_distance(*m.graph, root, {.triangles = n});
+    benchmark::DoNotOptimize(r.applied.data());
+  }
+  const double diagonal = hpdsmt::bounding_box_diagonal(root);
+  state.counters["uniform_triangles"] = static_cast<double>(r.uniform.triangles);
+  state.counters["end_triangles"] = static_cast<double>(r.end.triangles);
+  state.counters["uniform_hausdorff_pct"] = 100.0 * r.uniform.hausdorff / diagonal;
+  state.counters["end_hausdorff_pct"] = 100.0 * r.end.hausdorff / diagonal;
+  state.counters["end_min_angle"] = r.end.min_angle_deg;
+  state.counters["steps"] = static_cast<double>(r.steps);
+  state.counters["moves"] = static_cast<double>(r.moves_evaluated);
+}
+
 }  // namespace
 
 BENCHMARK(static_budget)->Arg(148)->Arg(388)->Arg(736)->Unit(benchmark::kMillisecond);
 BENCHMARK(shape_search)->Arg(148)->Arg(388)->Arg(736)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(distance_search)->Arg(148)->Arg(388)->Arg(736)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(static_full_resolution)->Unit(benchmark::kMillisecond);
 BENCHMARK(static_lens)->Unit(benchmark::kMillisecond);
 BENCHMARK(dynamic_lens_step)->Arg(200)->Arg(20)->Arg(5)->Unit(benchmark::kMicrosecond);

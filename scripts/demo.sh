@@ -31,6 +31,11 @@ done
 echo "== hpdsmt extract $out/model.hmt -o $out/shaped_700.ply --triangles 700 --shape-search --mesh $mesh"
 "$hpdsmt" extract "$out/model.hmt" -o "$out/shaped_700.ply" --triangles 700 --shape-search --mesh "$mesh"
 "$hpdsmt" stats "$out/shaped_700.ply" --reference "$mesh"
+# The front within 15 % of 700 triangles closest to the input that the distance search finds,
+# no worse shaped than the uniform front.
+echo "== hpdsmt extract $out/model.hmt -o $out/near_700.ply --triangles 700 --distance-search --mesh $mesh"
+"$hpdsmt" extract "$out/model.hmt" -o "$out/near_700.ply" --triangles 700 --distance-search --mesh "$mesh"
+"$hpdsmt" stats "$out/near_700.ply" --reference "$mesh"
 if [ "$mesh" = "$root/data/trefoil.off" ]; then
   echo "== hpdsmt extract $out/model.hmt -o $out/lens.ply --triangles 400 --lens-sphere 2,0,0,1.2 --lens-radius 0.01"
   "$hpdsmt" extract "$out/model.hmt" -o "$out/lens.ply" --triangles 400 --lens-sphere 2,0,0,1.2 --lens-radius 0.01

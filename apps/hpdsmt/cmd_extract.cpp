@@ -17,6 +17,7 @@
 #include "progress_bar.h"
 #include "hpdsmt/extract/extractor.h"
 #include "hpdsmt/extract/scalar_field.h"
+#include "hpdsmt/extract/distance_search.h"
 #include "hpdsmt/extract/shape_search.h"
 #include "hpdsmt/metrics/hausdorff.h"
 #include "hpdsmt/io/load_surface.h"
@@ -51,6 +52,9 @@ struct ExtractArgs {
   double view_min_radius = 0.0;
   std::string start = "root";
   bool shape_search = false;
+  bool distance_search = false;
+  double start_factor = 2.5;
+  std::optional<double> keep_min_angle, keep_max_aspect;
   double tolerance = 0.15;
   double distance_goal = 0.0;
   bool json = false;
@@ -154,6 +158,9 @@ int run_extract(const ExtractArgs& args) {
   if (args.shape_search && (!args.triangles || lens || !args.field.empty() || !args.camera.empty())) {
     throw InvalidArgument("--shape-search needs --triangles and no lens, --field or --camera");
   }
+  if (args.distance_search && (!args.triangles || lens || !args.field.empty() || !args.camera.empty())) {
+    throw InvalidArgument("--distance-search needs --triangles and no lens, --field or --camera");
+  }
 
   auto t0 = Clock::now();
   const MultiTriangulation mt = read_hmt(args.model);
@@ -233,16 +240,63 @@ int run_extract(const ExtractArgs& args) {
       extract_static(graph, filter, {.start = args.start == "drain" ? WalkStart::drain : WalkStart::root});
   const double seconds_extract = seconds_since(t0);
 
-  // Shape search from the budget's uniform front (docs/extraction.md, "Shape search"): the
-  // distance to the input mesh when --mesh gives it, else to the root front (T_0).
+  // The searches measure the distance to the input mesh when --mesh gives it, else to the
+  // root front (T_0).
+  const bool to_input = !args.mesh.empty();
+  TriangleSoup reference;
+  double diagonal = 0.0;
+  if (args.shape_search || args.distance_search) {
+    reference = to_input ? input_mesh(args, mt).to_soup() : front_mesh(mt, graph.created(mt.root())).mesh;
+    diagonal = bounding_box_diagonal(reference);
+  }
+  const auto measures = [&](const ShapeSearchMeasures& m) {
+    return nlohmann::json{{"triangles", m.triangles},
+                          {"min_angle", m.min_angle_deg},
+                          {"max_aspect_ratio", m.max_aspect},
+                          {"hausdorff", m.hausdorff},
+                          {"hausdorff_percent_of_diagonal", 100.0 * m.hausdorff / diagonal}};
+  };
+  // A search's front becomes the extraction's.
+  const auto take = [&](const std::vector<std::uint8_t>& applied) {
+    e.applied = applied;
+    e.triangles = front_triangles(graph, e.applied);
+    e.applied_nodes =
+        static_cast<std::size_t>(std::count(e.applied.begin(), e.applied.end(), std::uint8_t{1}));
+  };
+  // Distance search from a finer uniform front (docs/extraction.md, "Distance search").
+  std::optional<DistanceSearchResult> dsearch;
+  nlohmann::json dsearch_json;
+  if (args.distance_search) {
+    t0 = Clock::now();
+    ProgressBar bar(!args.quiet);
+    dsearch = search_front_distance(graph, reference,
+                                    {.triangles = *args.triangles,
+                                     .tolerance = args.tolerance,
+                                     .start_factor = args.start_factor,
+                                     .min_angle = args.keep_min_angle.value_or(std::nan("")),
+                                     .max_aspect = args.keep_max_aspect.value_or(std::nan("")),
+                                     .progress = bar.callback()});
+    bar.finish();
+    take(dsearch->applied);
+    dsearch_json = {{"reference", to_input ? "input mesh" : "root front"},
+                    {"tolerance", args.tolerance},
+                    {"start_factor", args.start_factor},
+                    {"min_angle_kept", dsearch->min_angle},
+                    {"max_aspect_ratio_kept", dsearch->max_aspect},
+                    {"uniform", measures(dsearch->uniform)},
+                    {"start", measures(dsearch->start)},
+                    {"end", measures(dsearch->end)},
+                    {"in_range", dsearch->in_range},
+                    {"steps", dsearch->steps},
+                    {"moves_evaluated", dsearch->moves_evaluated},
+                    {"seconds", seconds_since(t0)}};
+  }
+  // Shape search from the budget's uniform front, or from the distance search's front
+  // (docs/extraction.md, "Shape search").
   std::optional<ShapeSearchResult> search;
   nlohmann::json search_json;
   if (args.shape_search) {
     t0 = Clock::now();
-    const bool to_input = !args.mesh.empty();
-    const TriangleSoup reference =
-        to_input ? input_mesh(args, mt).to_soup() : front_mesh(mt, graph.created(mt.root())).mesh;
-    const double diagonal = bounding_box_diagonal(reference);
     ProgressBar bar(!args.quiet);
     search = search_front_shape(graph, e.applied, reference,
                                 {.triangles = *args.triangles,
@@ -250,17 +304,7 @@ int run_extract(const ExtractArgs& args) {
                                  .hausdorff_goal = args.distance_goal / 100.0 * diagonal,
                                  .progress = bar.callback()});
     bar.finish();
-    e.applied = search->applied;
-    e.triangles = front_triangles(graph, e.applied);
-    e.applied_nodes =
-        static_cast<std::size_t>(std::count(e.applied.begin(), e.applied.end(), std::uint8_t{1}));
-    const auto measures = [&](const ShapeSearchMeasures& m) {
-      return nlohmann::json{{"triangles", m.triangles},
-                            {"min_angle", m.min_angle_deg},
-                            {"max_aspect_ratio", m.max_aspect},
-                            {"hausdorff", m.hausdorff},
-                            {"hausdorff_percent_of_diagonal", 100.0 * m.hausdorff / diagonal}};
-    };
+    take(search->applied);
     search_json = {{"reference", to_input ? "input mesh" : "root front"},
                    {"tolerance", args.tolerance},
                    {"distance_goal_percent", args.distance_goal},
@@ -322,6 +366,7 @@ int run_extract(const ExtractArgs& args) {
     // JSON has no infinity: null means the bound is not finite (a coarsest-level prefix).
     j["hausdorff_bound"] = std::isfinite(bound) ? nlohmann::json(bound) : nlohmann::json(nullptr);
     j["nodes"] = {{"total", graph.n_nodes()}, {"applied", e.applied_nodes}, {"needed", e.needed_nodes}};
+    if (dsearch) j["distance_search"] = dsearch_json;
     if (search) j["shape_search"] = search_json;
     j["timings"] = {{"read", seconds_read}, {"extract", seconds_extract}, {"write", seconds_write}};
     print_json(j);
@@ -334,6 +379,15 @@ int run_extract(const ExtractArgs& args) {
   if (budget)
     std::printf("triangle budget %zu: uniform level %u (%zu triangles)\n", *args.triangles, budget->level,
                 budget->triangles);
+  if (dsearch) {
+    std::printf("distance search (%s, %zu steps from %zu triangles): uniform %zu triangles, Hausdorff %.3f%% -> "
+                "%zu triangles, %.3f%% of the diagonal; min angle %.2f -> %.2f deg, max aspect %.3f -> %.3f%s\n",
+                dsearch_json["reference"].get<std::string>().c_str(), dsearch->steps, dsearch->start.triangles,
+                dsearch->uniform.triangles, dsearch_json["uniform"]["hausdorff_percent_of_diagonal"].get<double>(),
+                dsearch->end.triangles, dsearch_json["end"]["hausdorff_percent_of_diagonal"].get<double>(),
+                dsearch->uniform.min_angle_deg, dsearch->end.min_angle_deg, dsearch->uniform.max_aspect,
+                dsearch->end.max_aspect, dsearch->in_range ? "" : " (no front in range found)");
+  }
   if (search) {
     std::printf("shape search (%s, %d rounds): %zu -> %zu triangles, min angle %.2f -> %.2f deg, max aspect "
                 "%.3f -> %.3f, Hausdorff %.3f%% -> %.3f%% of the diagonal\n",
@@ -405,10 +459,34 @@ Runner add_extract_command(CLI::App& app) {
                 "With --triangles: search the fronts within the tolerance of N for a larger minimum angle "
                 "and smaller aspect ratio, with no larger Hausdorff distance (to --mesh, else the root "
                 "front)");
-  sub->add_option("--tolerance", args->tolerance, "Shape search: triangle counts within N (1 +- T)")
+  auto* distance_search = sub->add_flag("--distance-search", args->distance_search,
+                "With --triangles: coarsen a finer uniform front to the tolerance of N for a smaller Hausdorff "
+                "distance (to --mesh, else the root front), keeping the shape of the uniform front of N; "
+                "with --shape-search, the shape search starts from its front");
+  sub->add_option("--start-factor", args->start_factor,
+                  "Distance search: start from the uniform front closest to F N triangles")
+      ->default_val(2.5)
+      ->check(CLI::Range(1.0, 1000.0))
+      ->needs(distance_search);
+  sub->add_option("--min-angle", args->keep_min_angle,
+                  "Distance search: the result's smallest angle at least A degrees (default: the uniform "
+                  "front's)")
+      ->check(CLI::Range(0.0, 60.0))
+      ->needs(distance_search);
+  sub->add_option("--max-aspect", args->keep_max_aspect,
+                  "Distance search: the result's largest aspect ratio at most Q (default: the uniform front's)")
+      ->check(CLI::Range(1.0, 1e6))
+      ->needs(distance_search);
+  auto* tolerance = sub->add_option("--tolerance", args->tolerance,
+                  "Shape and distance searches: triangle counts within N (1 +- T)")
       ->default_val(0.15)
-      ->check(CLI::Range(0.0, 0.9))
-      ->needs(shape_search);
+      ->check(CLI::Range(0.0, 0.9));
+  // (CLI11's needs() takes one option: either search will do.)
+  sub->parse_complete_callback([args, tolerance] {
+    if (tolerance->count() > 0 && !args->shape_search && !args->distance_search) {
+      throw CLI::RequiresError("--tolerance", "--shape-search or --distance-search");
+    }
+  });
   sub->add_option("--distance-goal", args->distance_goal,
                   "Shape search: Hausdorff distance (% of the reference's diagonal) that shape steps may "
                   "reach and distance steps stop at; 0: never larger, reduced while the shape allows")
@@ -416,7 +494,7 @@ Runner add_extract_command(CLI::App& app) {
       ->check(non_negative_number())
       ->needs(shape_search);
   sub->add_flag("--json", args->json, "Print a JSON report on stdout");
-  sub->add_flag("-q,--quiet", args->quiet, "No progress bar (the shape search's)");
+  sub->add_flag("-q,--quiet", args->quiet, "No progress bar (the searches')");
   return [args] { return run_extract(*args); };
 }
 

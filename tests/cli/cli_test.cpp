@@ -390,6 +390,38 @@ TEST(Cli, ExtractUniformLensAndFieldMeshes) {
   EXPECT_EQ(s["bounds"]["violating_triangles"], 0);
   EXPECT_EQ(hpdsmt::read_mesh(searched).triangles.size(), s["triangles"].get<std::size_t>());
 
+  // The distance search: within 15 % of the budget, no worse shaped than the uniform front and
+  // no farther (the uniform front of this budget is in range), the same guarantees; then the
+  // shape search from its front.
+  for (const std::string& extra : {std::string(), std::string(" --shape-search")}) {
+    const auto near = dir / "near.ply";
+    r = run("extract " + quoted(model) + " -o " + quoted(near) + " --triangles " + std::to_string(budget) +
+            " --distance-search" + extra + " --json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto d = nlohmann::json::parse(r.out);
+    const auto& ds = d["distance_search"];
+    EXPECT_EQ(ds["reference"], "root front");
+    EXPECT_EQ(ds["uniform"]["triangles"].get<std::size_t>(), n);
+    EXPECT_DOUBLE_EQ(ds["uniform"]["min_angle"].get<double>(), j["min_angle"].get<double>());
+    EXPECT_EQ(ds["in_range"], true);
+    EXPECT_GE(ds["end"]["min_angle"].get<double>(), ds["uniform"]["min_angle"].get<double>());
+    EXPECT_LE(ds["end"]["max_aspect_ratio"].get<double>(), ds["uniform"]["max_aspect_ratio"].get<double>());
+    EXPECT_LE(ds["end"]["hausdorff"].get<double>(), ds["uniform"]["hausdorff"].get<double>());
+    if (extra.empty()) {
+      EXPECT_EQ(ds["end"]["triangles"], d["triangles"]);
+      EXPECT_DOUBLE_EQ(ds["end"]["min_angle"].get<double>(), d["min_angle"].get<double>());
+    } else {
+      EXPECT_EQ(d["shape_search"]["start"]["triangles"], ds["end"]["triangles"]);
+      EXPECT_GE(d["min_angle"].get<double>(), ds["end"]["min_angle"].get<double>());
+    }
+    EXPECT_LE(std::abs(d["triangles"].get<double>() - static_cast<double>(budget)),
+              0.15 * static_cast<double>(budget));
+    EXPECT_EQ(d["closed_manifold"], true);
+    EXPECT_EQ(d["genus"], 1);
+    EXPECT_EQ(d["bounds"]["violating_triangles"], 0);
+    EXPECT_EQ(hpdsmt::read_mesh(near).triangles.size(), d["triangles"].get<std::size_t>());
+  }
+
   // A lens at the finest resolution adds triangles to the uniform front around it.
   const hpdsmt::TriangleSoup input = hpdsmt::read_mesh(default_mesh);
   const hpdsmt::Vec3 p = input.points[0];
@@ -450,6 +482,8 @@ TEST(Cli, ExtractRefusesBrokenModelsAndBadOptions) {
                                  std::string("--field mean-curvature"), std::string("--shape-search"),
                                  std::string("--shape-search --level 2"),
                                  std::string("--shape-search --triangles 50 --camera 1,2,3"),
+                                 std::string("--distance-search"), std::string("--distance-search --level 2"),
+                                 std::string("--distance-search --triangles 50 --lens-sphere 0,0,0,1 --lens-radius 1"),
                                  std::string("--camera 1,2 --view-factor 0.1")}) {
     r = run("extract " + m + " " + bad);
     EXPECT_EQ(r.exit_code, 1) << bad << ": " << r.err;
@@ -459,6 +493,11 @@ TEST(Cli, ExtractRefusesBrokenModelsAndBadOptions) {
                                    std::string("--triangles 50 --shape-search --tolerance 2"),
                                    std::string("--triangles 50 --shape-search --distance-goal -1"),
                                    std::string("--triangles 50 --tolerance 0.1"),
+                                   std::string("--triangles 50 --start-factor 3"),
+                                   std::string("--triangles 50 --min-angle 30"),
+                                   std::string("--triangles 50 --distance-search --start-factor 0.5"),
+                                   std::string("--triangles 50 --distance-search --min-angle 70"),
+                                   std::string("--triangles 50 --distance-search --max-aspect 0.5"),
                                    std::string("--radius 0"), std::string("--start middle --level 2"),
                                    std::string("--lens-box 0,0,0,1,1,1 --lens-sphere 0,0,0,1 --lens-radius 1")}) {
     r = run("extract " + m + " " + usage);

@@ -11,11 +11,15 @@
 #include <string>
 #include <vector>
 
+#include "hpdsmt/extract/filter.h"
 #include "hpdsmt/extract/front.h"
+#include "hpdsmt/extract/shape_search.h"
+#include "hpdsmt/geometry/aabb_tree.h"
 #include "hpdsmt/io/load_surface.h"
 #include "hpdsmt/mesh/procedural.h"
 #include "hpdsmt/mesh/triangle_mesh.h"
 #include "hpdsmt/mesh/validation.h"
+#include "hpdsmt/metrics/hausdorff.h"
 #include "hpdsmt/metrics/triangle_quality.h"
 #include "hpdsmt/mt/build_mt.h"
 
@@ -96,6 +100,33 @@ inline void expect_good_front(const MtFixture& f, std::span<const std::uint32_t>
   EXPECT_EQ(t.euler_characteristic, 2 - 2 * f.genus) << f.name << " " << what;
   const BoundViolations v = count_bound_violations(m.mesh, f.sampling.ratio);
   EXPECT_EQ(v.violating_triangles, 0u) << f.name << " " << what;
+}
+
+/// `count` triangle budgets evenly between the drain's count and `share` of the way to the
+/// root's.
+inline std::vector<std::size_t> budgets_between_drain_and_root(const MtGraph& g, int count, double share) {
+  const std::vector<UniformFront> fronts = uniform_fronts(g);
+  const double coarse = static_cast<double>(fronts.front().triangles);
+  const double fine = static_cast<double>(fronts.back().triangles);
+  std::vector<std::size_t> out;
+  for (int i = 1; i <= count; ++i) {
+    out.push_back(static_cast<std::size_t>(coarse + (fine - coarse) * share * i / (count + 1)));
+  }
+  return out;
+}
+
+/// The measures of a front, computed from its mesh as the front searches define them
+/// (two-sided sampled distance: from the front with its vertices and edges, to it by area).
+inline ShapeSearchMeasures measure(const MtGraph& g, const std::vector<std::uint8_t>& applied,
+                                   const TriangleSoup& reference, const HausdorffOptions& options) {
+  const FrontMesh m = front_mesh(g.mt(), front_by_definition(g.mt(), applied));
+  const QualityStats q = triangle_quality(m.mesh);
+  HausdorffOptions area_only = options;
+  area_only.include_vertices = false;
+  area_only.include_edges = false;
+  const double from_front = one_sided_hausdorff_distance(m.mesh, TriangleAabbTree(reference), options).max;
+  const double to_front = one_sided_hausdorff_distance(reference, m.mesh, area_only).max;
+  return {m.mesh.triangles.size(), q.min_angle.min, q.aspect_ratio.max, std::max(from_front, to_front)};
 }
 
 }  // namespace hpdsmt::test

@@ -25,18 +25,7 @@ using namespace hpdsmt;
 
 namespace {
 
-// The measures of a front, computed from its mesh as the search defines them.
-ShapeSearchMeasures measure(const MtGraph& g, const std::vector<std::uint8_t>& applied,
-                            const TriangleSoup& reference, const HausdorffOptions& options) {
-  const FrontMesh m = front_mesh(g.mt(), test::front_by_definition(g.mt(), applied));
-  const QualityStats q = triangle_quality(m.mesh);
-  HausdorffOptions area_only = options;
-  area_only.include_vertices = false;
-  area_only.include_edges = false;
-  const double from_front = one_sided_hausdorff_distance(m.mesh, TriangleAabbTree(reference), options).max;
-  const double to_front = one_sided_hausdorff_distance(reference, m.mesh, area_only).max;
-  return {m.mesh.triangles.size(), q.min_angle.min, q.aspect_ratio.max, std::max(from_front, to_front)};
-}
+using test::measure;
 
 // Searches from the uniform front of each budget; returns how many searches improved the
 // minimum angle.
@@ -105,23 +94,13 @@ int check_searches(const test::MtFixture& f, const std::vector<std::size_t>& bud
   return improved;
 }
 
-std::vector<std::size_t> budgets_between_drain_and_root(const MtGraph& g, int count) {
-  const std::vector<UniformFront> fronts = uniform_fronts(g);
-  const double coarse = static_cast<double>(fronts.front().triangles);
-  const double fine = static_cast<double>(fronts.back().triangles);
-  std::vector<std::size_t> out;
-  for (int i = 1; i <= count; ++i) {
-    out.push_back(static_cast<std::size_t>(coarse + (fine - coarse) * i / (2.0 * (count + 1))));
-  }
-  return out;
-}
 
 }  // namespace
 
 TEST(ShapeSearch, ValidFrontsWithBetterShapeAndNoLargerDistance) {
   int improved = 0;
   for (const test::MtFixture* f : {&test::sphere_mt(), &test::torus_mt()}) {
-    improved += check_searches(*f, budgets_between_drain_and_root(*f->graph, 4));
+    improved += check_searches(*f, test::budgets_between_drain_and_root(*f->graph, 4, 0.5));
   }
   // On these MTs the uniform front is often not the best-shaped one (measured: the minimum angle
   // rose in 7 of the 8 searches, the distance fell in all 8).
@@ -142,7 +121,7 @@ TEST(ShapeSearch, WithAGoalNeverWorseThanTheStart) {
   const test::MtFixture& f = test::torus_mt();
   const MtGraph& g = *f.graph;
   const TriangleSoup root = front_mesh(f.mt, g.created(f.mt.root())).mesh;
-  for (const std::size_t n : budgets_between_drain_and_root(g, 2)) {
+  for (const std::size_t n : test::budgets_between_drain_and_root(g, 2, 0.5)) {
     const std::string what = f.name + " budget " + std::to_string(n);
     const UniformFront u = uniform_front_for_budget(g, n);
     const std::vector<std::uint8_t> start = extract_static(g, {.uniform_radius = u.radius}).applied;

@@ -1,0 +1,274 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "hpdsmt/extract/distance_search.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "front_search.h"
+#include "hpdsmt/extract/extractor.h"
+#include "hpdsmt/extract/filter.h"
+#include "hpdsmt/geometry/aabb_tree.h"
+#include "hpdsmt/geometry/closest_point.h"
+#include "hpdsmt/mesh/exceptions.h"
+
+namespace hpdsmt {
+
+using front_search::FrontDistance;
+using front_search::Measures;
+using front_search::MovingFront;
+
+namespace {
+
+constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+
+std::vector<std::uint8_t> uniform_applied(const MtGraph& graph, std::size_t triangles, UniformFront& u) {
+  u = uniform_front_for_budget(graph, triangles);
+  ExtractionFilter filter;
+  filter.uniform_radius = u.radius;
+  return extract_static(graph, filter).applied;
+}
+
+}  // namespace
+
+DistanceSearchResult search_front_distance(const MtGraph& graph, const TriangleSoup& reference,
+                                           const DistanceSearchOptions& options) {
+  if (options.triangles == 0) throw InvalidArgument("distance search: the triangle budget is 0");
+  if (!(options.tolerance >= 0.0 && options.tolerance < 1.0)) {
+    throw InvalidArgument("distance search: the tolerance must be in [0, 1)");
+  }
+  if (!(options.start_factor >= 1.0 && options.start_factor <= 1000.0)) {
+    throw InvalidArgument("distance search: the start factor must be in [1, 1000]");
+  }
+  if (!std::isnan(options.min_angle) && !(options.min_angle >= 0.0 && options.min_angle <= 60.0)) {
+    throw InvalidArgument("distance search: the minimum angle must be in [0, 60] degrees");
+  }
+  if (!std::isnan(options.max_aspect) && !(options.max_aspect >= 1.0 && std::isfinite(options.max_aspect))) {
+    throw InvalidArgument("distance search: the maximum aspect ratio must be at least 1");
+  }
+  const MultiTriangulation& mt = graph.mt();
+  std::vector<double> angle, aspect;
+  front_search::triangle_shapes(mt, angle, aspect);
+
+  const std::size_t n = options.triangles;
+  // (The epsilon keeps an exact product, 100 x 1.15, from rounding below its integer.)
+  const auto lo =
+      static_cast<std::size_t>(std::ceil(static_cast<double>(n) * (1.0 - options.tolerance) - 1e-9));
+  const auto hi =
+      static_cast<std::size_t>(std::floor(static_cast<double>(n) * (1.0 + options.tolerance) + 1e-9));
+  const auto in_range = [&](std::size_t c) { return c >= lo && c <= hi; };
+
+  FrontDistance distances(mt, reference, options.hausdorff);
+  DistanceSearchResult result;
+
+  // The uniform front closest to N: the shape floor, and the result unless a better one is found.
+  UniformFront u;
+  const std::vector<std::uint8_t> uniform = uniform_applied(graph, n, u);
+  Measures floor;
+  {
+    const MovingFront f(graph, uniform, angle, aspect);
+    floor = f.measures();
+    const double h = distances.measure(f.triangles()).value;
+    result.uniform = {floor.triangles, floor.min_angle, floor.max_aspect, h};
+  }
+  if (!std::isnan(options.min_angle)) floor.min_angle = options.min_angle;
+  if (!std::isnan(options.max_aspect)) floor.max_aspect = options.max_aspect;
+  result.min_angle = floor.min_angle;
+  result.max_aspect = floor.max_aspect;
+  result.applied = uniform;
+  result.end = result.uniform;
+  result.in_range = in_range(result.uniform.triangles) && result.uniform.min_angle_deg >= floor.min_angle &&
+                    result.uniform.max_aspect <= floor.max_aspect;
+  double best = result.in_range ? result.uniform.hausdorff : std::numeric_limits<double>::infinity();
+
+  UniformFront s;
+  std::vector<std::uint8_t> start_applied = uniform_applied(
+      graph, static_cast<std::size_t>(std::llround(options.start_factor * static_cast<double>(n))), s);
+  if (s.triangles < u.triangles) start_applied = uniform;
+  if (options.shape_first && s.triangles > u.triangles) {
+    // Better triangles to start from: the shape search at the start's budget (its count
+    // within the default tolerance of it, its distance no larger).
+    ShapeSearchOptions shape;
+    shape.triangles = s.triangles;
+    shape.hausdorff = options.hausdorff;
+    start_applied = search_front_shape(graph, start_applied, reference, shape).applied;
+  }
+  MovingFront front(graph, start_applied, angle, aspect);
+
+  const std::vector<Vec3>& points = distances.reference_samples();
+  std::vector<std::uint32_t> local(mt.triangles.size(), none);  // MT triangle -> its face in the front mesh
+  std::vector<std::uint32_t> owner(points.size());              // the front face nearest to each point
+  std::vector<double> owner_d2(points.size());
+  const auto tri_d2 = [&](const Vec3& q, std::uint32_t t) {
+    const auto& v = mt.triangles[t].vertices;
+    return closest_point_on_triangle(q, mt.samples[v[0]].position, mt.samples[v[1]].position,
+                                     mt.samples[v[2]].position)
+        .squared_distance;
+  };
+  const std::size_t start_count = front.measures().triangles;
+
+  for (bool first = true;; first = false) {
+    const Measures cur = front.measures();
+    const std::vector<std::uint32_t> tris = front.triangles();
+    const FrontMesh mesh = front_mesh(mt, tris);
+    const TriangleAabbTree tree(mesh.mesh);
+    const auto nf = static_cast<std::uint32_t>(mesh.face_triangle.size());
+    for (std::uint32_t j = 0; j < nf; ++j) local[mesh.face_triangle[j]] = j;
+    // The front's distance: each face's own samples to the reference, each reference point
+    // to the front.
+    std::vector<double> face_h(nf);
+    distances.fill(mesh.face_triangle);
+    for (std::uint32_t j = 0; j < nf; ++j) face_h[j] = distances.known_distance(mesh.face_triangle[j]);
+    tbb::parallel_for(std::size_t{0}, points.size(), [&](std::size_t i) {
+      const ClosestHit hit = tree.closest_point(points[i]);
+      owner[i] = hit.face;
+      owner_d2[i] = hit.squared_distance;
+    });
+    double h = 0.0;
+    for (const double d : face_h) h = std::max(h, d);
+    for (const double d2 : owner_d2) h = std::max(h, std::sqrt(d2));
+    if (first) result.start = {cur.triangles, cur.min_angle, cur.max_aspect, h};
+    const bool shape_kept = cur.min_angle >= floor.min_angle && cur.max_aspect <= floor.max_aspect;
+    // (Equal distances: the count nearer N; several fronts on the way often share the farthest
+    // point.)
+    const auto gap = [&](std::size_t c) { return c > n ? c - n : n - c; };
+    if (in_range(cur.triangles) && shape_kept &&
+        (h < best || (h == best && result.in_range && gap(cur.triangles) < gap(result.end.triangles)))) {
+      best = h;
+      result.applied = front.applied();
+      result.end = {cur.triangles, cur.min_angle, cur.max_aspect, h};
+      result.in_range = true;
+    }
+    if (cur.triangles <= lo) break;
+
+    // The reference points by face (CSR), the faces and points by distance, largest first.
+    std::vector<std::uint32_t> first_point(nf + 1, 0);
+    for (const std::uint32_t f : owner) ++first_point[f + 1];
+    for (std::uint32_t j = 0; j < nf; ++j) first_point[j + 1] += first_point[j];
+    std::vector<std::uint32_t> owned(points.size());
+    {
+      std::vector<std::uint32_t> at(first_point.begin(), first_point.end() - 1);
+      for (std::uint32_t i = 0; i < points.size(); ++i) owned[at[owner[i]]++] = i;
+    }
+    std::vector<std::uint32_t> faces_by_h(nf);
+    for (std::uint32_t j = 0; j < nf; ++j) faces_by_h[j] = j;
+    std::stable_sort(faces_by_h.begin(), faces_by_h.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return face_h[a] > face_h[b]; });
+    std::vector<std::uint32_t> points_by_d(points.size());
+    for (std::uint32_t i = 0; i < points.size(); ++i) points_by_d[i] = i;
+    std::stable_sort(points_by_d.begin(), points_by_d.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return owner_d2[a] > owner_d2[b]; });
+
+    // Candidates: the destroyers of the front's triangles.
+    std::vector<std::uint32_t> candidates;
+    for (const std::uint32_t t : tris) {
+      if (mt.triangles[t].destroyer != graph.drain()) candidates.push_back(mt.triangles[t].destroyer);
+    }
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+
+    // The moves allowed, with the faces each removes and the triangles it adds (one by one:
+    // the front moves), then their distances (in parallel: the front, its tree and the
+    // triangles' samples are only read), then the choice (in candidate order).
+    struct Move {
+      std::uint32_t node;
+      std::size_t triangles;
+      std::vector<std::uint32_t> removed;  // faces of the front mesh, ascending
+      std::vector<std::uint32_t> joined;   // MT triangles
+      double h = 0.0;
+    };
+    std::vector<Move> moves;
+    // A move may not make the shape worse than both the floor and the current front: from a
+    // start worse shaped than the floor, the fronts climb back to it as they coarsen.
+    const double angle_floor = std::min(floor.min_angle, cur.min_angle);
+    const double aspect_ceiling = std::max(floor.max_aspect, cur.max_aspect);
+    for (const std::uint32_t c : candidates) {
+      const MovingFront::Mark mark = front.mark();
+      front.apply({c, true});
+      const Measures m = front.measures();
+      if (m.triangles < cur.triangles && m.min_angle >= angle_floor && m.max_aspect <= aspect_ceiling) {
+        Move mv{c, m.triangles, {}, {}};
+        for (const std::uint32_t x : front.flipped_since(mark)) {
+          for (const std::uint32_t t : graph.floor(x)) {
+            if (local[t] != none && !front.alive(t)) mv.removed.push_back(local[t]);
+          }
+        }
+        std::sort(mv.removed.begin(), mv.removed.end());
+        mv.removed.erase(std::unique(mv.removed.begin(), mv.removed.end()), mv.removed.end());
+        for (const std::uint32_t t : front.joined_since(mark)) {
+          if (front.alive(t)) mv.joined.push_back(t);
+        }
+        moves.push_back(std::move(mv));
+      }
+      front.undo(mark);
+    }
+    result.moves_evaluated += moves.size();
+    {
+      std::vector<std::uint32_t> fresh;
+      for (const Move& mv : moves) fresh.insert(fresh.end(), mv.joined.begin(), mv.joined.end());
+      distances.fill(fresh);
+    }
+    tbb::parallel_for(std::size_t{0}, moves.size(), [&](std::size_t k) {
+      Move& mv = moves[k];
+      const auto gone = [&](std::uint32_t f) {
+        return std::binary_search(mv.removed.begin(), mv.removed.end(), f);
+      };
+      // Exactly for the samples fixed: the new triangles' own distances, the largest of the faces
+      // kept, the points of the faces removed against the new triangles and the faces kept near
+      // them, the largest of the other points.
+      double hc = 0.0;
+      for (const std::uint32_t t : mv.joined) hc = std::max(hc, distances.known_distance(t));
+      for (const std::uint32_t j : faces_by_h) {
+        if (!gone(j)) {
+          hc = std::max(hc, face_h[j]);
+          break;
+        }
+      }
+      double r2 = 0.0;
+      for (const std::uint32_t j : mv.removed) {
+        for (std::uint32_t i = first_point[j]; i < first_point[j + 1]; ++i) {
+          const Vec3& q = points[owned[i]];
+          double b = std::numeric_limits<double>::infinity();
+          for (const std::uint32_t t : mv.joined) b = std::min(b, tri_d2(q, t));
+          tree.for_each_triangle_in_ball(q, std::sqrt(b), [&](std::uint32_t f) {
+            if (!gone(f)) b = std::min(b, tri_d2(q, mesh.face_triangle[f]));
+          });
+          r2 = std::max(r2, b);
+        }
+      }
+      for (const std::uint32_t i : points_by_d) {
+        if (!gone(owner[i])) {
+          r2 = std::max(r2, owner_d2[i]);
+          break;
+        }
+      }
+      mv.h = std::max(hc, std::sqrt(r2));
+    });
+    std::optional<std::uint32_t> chosen;
+    double chosen_h = std::numeric_limits<double>::infinity();
+    std::size_t chosen_count = 0;
+    for (const Move& mv : moves) {
+      if (mv.h < chosen_h || (mv.h == chosen_h && mv.triangles < chosen_count)) {
+        chosen = mv.node;
+        chosen_h = mv.h;
+        chosen_count = mv.triangles;
+      }
+    }
+    for (const std::uint32_t t : mesh.face_triangle) local[t] = none;
+    if (!chosen) break;
+    front.apply({*chosen, true});
+    front.rebase();
+    ++result.steps;
+    const double span = static_cast<double>(start_count > lo ? start_count - lo : 1);
+    report_progress(
+        options.progress, "distance search",
+        std::clamp(static_cast<double>(start_count - std::min(start_count, chosen_count)) / span, 0.0, 1.0));
+  }
+  report_progress(options.progress, "distance search", 1.0);
+  return result;
+}
+
+}  // namespace hpdsmt
