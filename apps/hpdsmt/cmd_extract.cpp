@@ -275,6 +275,9 @@ int run_extract(const ExtractArgs& args) {
                                      .start_factor = args.start_factor,
                                      .min_angle = args.keep_min_angle.value_or(std::nan("")),
                                      .max_aspect = args.keep_max_aspect.value_or(std::nan("")),
+                                     // The shape search's distance steps do the polish's work,
+                                     // and need the room in the count range that it would take.
+                                     .polish_tries = args.shape_search ? 0U : 8U,
                                      .progress = bar.callback()});
     bar.finish();
     take(dsearch->applied);
@@ -288,6 +291,7 @@ int run_extract(const ExtractArgs& args) {
                     {"end", measures(dsearch->end)},
                     {"in_range", dsearch->in_range},
                     {"steps", dsearch->steps},
+                    {"polish_steps", dsearch->polish_steps},
                     {"moves_evaluated", dsearch->moves_evaluated},
                     {"seconds", seconds_since(t0)}};
   }

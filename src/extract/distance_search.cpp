@@ -267,6 +267,46 @@ DistanceSearchResult search_front_distance(const MtGraph& graph, const TriangleS
         options.progress, "distance search",
         std::clamp(static_cast<double>(start_count - std::min(start_count, chosen_count)) / span, 0.0, 1.0));
   }
+  // Polish: the coarsening may have gone one step too far near the farthest point. From the
+  // result, put back one of the samples nearest to it (applied nodes, by distance over radius:
+  // a coarse sample near it first) when that lowers the distance and keeps the count in range
+  // and the shape at least the floor; repeat while it does.
+  if (result.in_range && options.polish_tries > 0) {
+    MovingFront f(graph, result.applied, angle, aspect);
+    front_search::Distance current = distances.measure(f.triangles());
+    for (std::size_t round = 0; round < options.polish_rounds; ++round) {
+      std::vector<std::pair<double, std::uint32_t>> near;
+      for (std::uint32_t j = 1; j < graph.drain(); ++j) {
+        if (f.applied()[j] != 0 && graph.radius(j) > 0.0) {
+          near.emplace_back(distance(graph.position(j), current.farthest) / graph.radius(j), j);
+        }
+      }
+      const std::size_t k = std::min(near.size(), 8 * options.polish_tries);
+      std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k), near.end());
+      std::size_t tried = 0;
+      std::optional<std::pair<std::uint32_t, front_search::Distance>> better;
+      for (std::size_t i = 0; i < k && tried < options.polish_tries; ++i) {
+        const MovingFront::Mark mark = f.mark();
+        f.apply({near[i].second, false});
+        const Measures m = f.measures();
+        if (in_range(m.triangles) && m.min_angle >= floor.min_angle && m.max_aspect <= floor.max_aspect) {
+          ++tried;
+          ++result.moves_evaluated;
+          const front_search::Distance d = distances.measure(f.triangles());
+          if (d.value < (better ? better->second.value : current.value)) better = std::pair{near[i].second, d};
+        }
+        f.undo(mark);
+      }
+      if (!better) break;
+      f.apply({better->first, false});
+      f.rebase();
+      current = better->second;
+      const Measures m = f.measures();
+      result.applied = f.applied();
+      result.end = {m.triangles, m.min_angle, m.max_aspect, current.value};
+      ++result.polish_steps;
+    }
+  }
   report_progress(options.progress, "distance search", 1.0);
   return result;
 }

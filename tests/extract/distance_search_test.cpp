@@ -88,8 +88,25 @@ int check_searches(const test::MtFixture& f, const std::vector<std::size_t>& bud
 
     if (again && n == budgets.front()) {  // the same call, the same front, also on one thread
       EXPECT_EQ(search_front_distance(g, root, options).applied, r.applied) << what;
-      const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-      EXPECT_EQ(search_front_distance(g, root, options).applied, r.applied) << what;
+      {
+        const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+        EXPECT_EQ(search_front_distance(g, root, options).applied, r.applied) << what;
+      }
+      // The polish only ever lowers the distance, in range and with the shape kept.
+      DistanceSearchOptions unpolished = options;
+      unpolished.polish_tries = 0;
+      const DistanceSearchResult r0 = search_front_distance(g, root, unpolished);
+      EXPECT_EQ(r0.polish_steps, 0u) << what;
+      EXPECT_EQ(r0.in_range, r.in_range) << what;
+      EXPECT_LE(r.end.hausdorff, r0.end.hausdorff) << what;
+      if (r.polish_steps == 0) {
+        EXPECT_EQ(r0.applied, r.applied) << what;
+      } else {
+        EXPECT_LT(r.end.hausdorff, r0.end.hausdorff) << what;
+      }
+      std::cout << "[ distance ] " << what << ": polish " << r.polish_steps << " steps, " << r0.end.triangles
+                << " -> " << r.end.triangles << " triangles, distance " << r0.end.hausdorff << " -> "
+                << r.end.hausdorff << "\n";
     }
   }
   return closer;

@@ -35,6 +35,11 @@ struct DistanceSearchOptions {
   /// aspect ratio of at most max_aspect; NaN (the default) takes the uniform front's.
   double min_angle = std::numeric_limits<double>::quiet_NaN();
   double max_aspect = std::numeric_limits<double>::quiet_NaN();
+  /// Polish: afterwards, up to polish_rounds times, the applied samples nearest the farthest
+  /// point are tried (up to polish_tries that keep the count and the shape), and the one that
+  /// lowers the distance most is put back. 0 tries: no polish.
+  std::size_t polish_tries = 8;
+  std::size_t polish_rounds = 50;
   /// The distance measured, as ShapeSearchOptions::hausdorff: samples fixed once on every MT
   /// triangle and min_samples stratified points on the reference.
   HausdorffOptions hausdorff{.min_samples = 20000};
@@ -55,6 +60,7 @@ struct DistanceSearchResult {
   /// false: no front in range with the shape kept was found; `applied` is the uniform front.
   bool in_range = false;
   std::size_t steps = 0;            ///< coarsening steps taken
+  std::size_t polish_steps = 0;     ///< samples put back by the polish
   std::size_t moves_evaluated = 0;  ///< candidate coarsenings whose distance was estimated
 };
 
