@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <optional>
 
 #include "front_search.h"
@@ -178,7 +179,6 @@ DistanceSearchResult search_front_distance(const MtGraph& graph, const TriangleS
       std::size_t triangles;
       std::vector<std::uint32_t> removed;  // faces of the front mesh, ascending
       std::vector<std::uint32_t> joined;   // MT triangles
-      double h = 0.0;
     };
     std::vector<Move> moves;
     // A move may not make the shape worse than both the floor and the current front: from a
@@ -211,14 +211,33 @@ DistanceSearchResult search_front_distance(const MtGraph& graph, const TriangleS
       for (const Move& mv : moves) fresh.insert(fresh.end(), mv.joined.begin(), mv.joined.end());
       distances.fill(fresh);
     }
+    // The choice is the least (distance, count, candidate order). Its distance bounds the
+    // others from above: a move whose distance is already known to be no better (a part of it,
+    // a lower bound, gives a larger triple) is dropped before the rest is computed. The triples
+    // are total, so the choice is the same whatever the order the moves finish in.
+    struct Choice {
+      double h = std::numeric_limits<double>::infinity();
+      std::size_t triangles = std::numeric_limits<std::size_t>::max();
+      std::size_t index = std::numeric_limits<std::size_t>::max();
+    };
+    const auto precedes = [](double d, std::size_t triangles, std::size_t index, const Choice& c) {
+      return d < c.h ||
+             (d == c.h && (triangles < c.triangles || (triangles == c.triangles && index < c.index)));
+    };
+    Choice best_move;
+    std::mutex best_mutex;
+    const auto best_now = [&] {
+      const std::lock_guard<std::mutex> lock(best_mutex);
+      return best_move;
+    };
     tbb::parallel_for(std::size_t{0}, moves.size(), [&](std::size_t k) {
-      Move& mv = moves[k];
+      const Move& mv = moves[k];
       const auto gone = [&](std::uint32_t f) {
         return std::binary_search(mv.removed.begin(), mv.removed.end(), f);
       };
       // Exactly for the samples fixed: the new triangles' own distances, the largest of the faces
-      // kept, the points of the faces removed against the new triangles and the faces kept near
-      // them, the largest of the other points.
+      // kept, the largest of the points of the faces kept, the points of the faces removed
+      // against the new triangles and the faces kept near them.
       double hc = 0.0;
       for (const std::uint32_t t : mv.joined) hc = std::max(hc, distances.known_distance(t));
       for (const std::uint32_t j : faces_by_h) {
@@ -228,6 +247,14 @@ DistanceSearchResult search_front_distance(const MtGraph& graph, const TriangleS
         }
       }
       double r2 = 0.0;
+      for (const std::uint32_t i : points_by_d) {
+        if (!gone(owner[i])) {
+          r2 = std::max(r2, owner_d2[i]);
+          break;
+        }
+      }
+      Choice bound = best_now();
+      if (!precedes(std::max(hc, std::sqrt(r2)), mv.triangles, k, bound)) return;
       for (const std::uint32_t j : mv.removed) {
         for (std::uint32_t i = first_point[j]; i < first_point[j + 1]; ++i) {
           const Vec3& q = points[owned[i]];
@@ -236,26 +263,24 @@ DistanceSearchResult search_front_distance(const MtGraph& graph, const TriangleS
           tree.for_each_triangle_in_ball(q, std::sqrt(b), [&](std::uint32_t f) {
             if (!gone(f)) b = std::min(b, tri_d2(q, mesh.face_triangle[f]));
           });
-          r2 = std::max(r2, b);
+          if (b > r2) {
+            r2 = b;
+            if (!precedes(std::max(hc, std::sqrt(r2)), mv.triangles, k, bound)) {
+              bound = best_now();  // (it may have moved on since)
+              if (!precedes(std::max(hc, std::sqrt(r2)), mv.triangles, k, bound)) return;
+            }
+          }
         }
       }
-      for (const std::uint32_t i : points_by_d) {
-        if (!gone(owner[i])) {
-          r2 = std::max(r2, owner_d2[i]);
-          break;
-        }
-      }
-      mv.h = std::max(hc, std::sqrt(r2));
+      const double move_h = std::max(hc, std::sqrt(r2));
+      const std::lock_guard<std::mutex> lock(best_mutex);
+      if (precedes(move_h, mv.triangles, k, best_move)) best_move = {move_h, mv.triangles, k};
     });
     std::optional<std::uint32_t> chosen;
-    double chosen_h = std::numeric_limits<double>::infinity();
     std::size_t chosen_count = 0;
-    for (const Move& mv : moves) {
-      if (mv.h < chosen_h || (mv.h == chosen_h && mv.triangles < chosen_count)) {
-        chosen = mv.node;
-        chosen_h = mv.h;
-        chosen_count = mv.triangles;
-      }
+    if (best_move.index < moves.size()) {
+      chosen = moves[best_move.index].node;
+      chosen_count = moves[best_move.index].triangles;
     }
     for (const std::uint32_t t : mesh.face_triangle) local[t] = none;
     if (!chosen) break;
@@ -293,7 +318,8 @@ DistanceSearchResult search_front_distance(const MtGraph& graph, const TriangleS
           ++tried;
           ++result.moves_evaluated;
           const front_search::Distance d = distances.measure(f.triangles());
-          if (d.value < (better ? better->second.value : current.value)) better = std::pair{near[i].second, d};
+          if (d.value < (better ? better->second.value : current.value))
+            better = std::pair{near[i].second, d};
         }
         f.undo(mark);
       }
