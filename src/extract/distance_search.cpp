@@ -51,16 +51,14 @@ DistanceSearchResult search_front_distance(const MtGraph& graph, const TriangleS
     throw InvalidArgument("distance search: the maximum aspect ratio must be at least 1");
   }
   const MultiTriangulation& mt = graph.mt();
-  std::vector<double> angle, aspect;
-  front_search::triangle_shapes(mt, angle, aspect);
+  const front_search::TriangleShapes shapes = front_search::triangle_shapes(mt);
+  const std::vector<double>& angle = shapes.angle;
+  const std::vector<double>& aspect = shapes.aspect;
 
   const std::size_t n = options.triangles;
-  // (The epsilon keeps an exact product, 100 x 1.15, from rounding below its integer.)
-  const auto lo =
-      static_cast<std::size_t>(std::ceil(static_cast<double>(n) * (1.0 - options.tolerance) - 1e-9));
-  const auto hi =
-      static_cast<std::size_t>(std::floor(static_cast<double>(n) * (1.0 + options.tolerance) + 1e-9));
-  const auto in_range = [&](std::size_t c) { return c >= lo && c <= hi; };
+  const front_search::CountRange range = front_search::count_range(n, options.tolerance);
+  const std::size_t lo = range.lo;
+  const auto in_range = [&](std::size_t c) { return range.contains(c); };
 
   FrontDistance distances(mt, reference, options.hausdorff);
   DistanceSearchResult result;
@@ -300,26 +298,19 @@ DistanceSearchResult search_front_distance(const MtGraph& graph, const TriangleS
     MovingFront f(graph, result.applied, angle, aspect);
     front_search::Distance current = distances.measure(f.triangles());
     for (std::size_t round = 0; round < options.polish_rounds; ++round) {
-      std::vector<std::pair<double, std::uint32_t>> near;
-      for (std::uint32_t j = 1; j < graph.drain(); ++j) {
-        if (f.applied()[j] != 0 && graph.radius(j) > 0.0) {
-          near.emplace_back(distance(graph.position(j), current.farthest) / graph.radius(j), j);
-        }
-      }
-      const std::size_t k = std::min(near.size(), 8 * options.polish_tries);
-      std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k), near.end());
+      const std::vector<std::uint32_t> near =
+          front_search::nearest_applied(graph, f.applied(), current.farthest, 8 * options.polish_tries);
       std::size_t tried = 0;
       std::optional<std::pair<std::uint32_t, front_search::Distance>> better;
-      for (std::size_t i = 0; i < k && tried < options.polish_tries; ++i) {
+      for (std::size_t i = 0; i < near.size() && tried < options.polish_tries; ++i) {
         const MovingFront::Mark mark = f.mark();
-        f.apply({near[i].second, false});
+        f.apply({near[i], false});
         const Measures m = f.measures();
         if (in_range(m.triangles) && m.min_angle >= floor.min_angle && m.max_aspect <= floor.max_aspect) {
           ++tried;
           ++result.moves_evaluated;
           const front_search::Distance d = distances.measure(f.triangles());
-          if (d.value < (better ? better->second.value : current.value))
-            better = std::pair{near[i].second, d};
+          if (d.value < (better ? better->second.value : current.value)) better = std::pair{near[i], d};
         }
         f.undo(mark);
       }

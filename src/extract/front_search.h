@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <utility>
 #include <vector>
@@ -353,11 +354,45 @@ class FrontDistance {
   std::vector<Vec3> where_;     // ... and where it is
 };
 
+// The triangle counts [lo, hi] within N (1 +- tolerance). (The epsilon keeps an exact product,
+// 100 x 1.15, from rounding below its integer.)
+struct CountRange {
+  std::size_t lo = 0, hi = 0;
+  [[nodiscard]] bool contains(std::size_t c) const { return c >= lo && c <= hi; }
+};
+inline CountRange count_range(std::size_t n, double tolerance) {
+  return {static_cast<std::size_t>(std::ceil(static_cast<double>(n) * (1.0 - tolerance) - 1e-9)),
+          static_cast<std::size_t>(std::floor(static_cast<double>(n) * (1.0 + tolerance) + 1e-9))};
+}
+
+// The applied nodes other than the root and the drain (samples not in the front: un-applying
+// one puts its sample back) nearest to `point` by distance over their radius, so that a coarse
+// sample near it comes first (a node of radius 0 last): the first k, in order (then by index).
+inline std::vector<std::uint32_t> nearest_applied(const MtGraph& graph, std::span<const std::uint8_t> applied,
+                                                  const Vec3& point, std::size_t k) {
+  std::vector<std::pair<double, std::uint32_t>> near;
+  for (std::uint32_t j = 1; j < graph.drain(); ++j) {
+    if (applied[j] != 0) {
+      const double r = graph.radius(j);
+      near.emplace_back(
+          r > 0.0 ? distance(graph.position(j), point) / r : std::numeric_limits<double>::infinity(), j);
+    }
+  }
+  k = std::min(near.size(), k);
+  std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k), near.end());
+  std::vector<std::uint32_t> out(k);
+  for (std::size_t i = 0; i < k; ++i) out[i] = near[i].second;
+  return out;
+}
+
 // Every MT triangle's minimum angle (degrees) and aspect ratio.
-inline void triangle_shapes(const MultiTriangulation& mt, std::vector<double>& angle,
-                            std::vector<double>& aspect) {
-  angle.resize(mt.triangles.size());
-  aspect.resize(mt.triangles.size());
+struct TriangleShapes {
+  std::vector<double> angle, aspect;
+};
+inline TriangleShapes triangle_shapes(const MultiTriangulation& mt) {
+  TriangleShapes shapes{std::vector<double>(mt.triangles.size()), std::vector<double>(mt.triangles.size())};
+  std::vector<double>& angle = shapes.angle;
+  std::vector<double>& aspect = shapes.aspect;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mt.triangles.size(), 16384),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t t = r.begin(); t != r.end(); ++t) {
@@ -369,6 +404,7 @@ inline void triangle_shapes(const MultiTriangulation& mt, std::vector<double>& a
                         aspect[t] = aspect_ratio(a, b, c);
                       }
                     });
+  return shapes;
 }
 
 }  // namespace hpdsmt::front_search

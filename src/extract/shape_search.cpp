@@ -46,8 +46,9 @@ ShapeSearchResult search_front_shape(const MtGraph& graph, std::span<const std::
   const MultiTriangulation& mt = graph.mt();
 
   // Every triangle's minimum angle and aspect ratio, once.
-  std::vector<double> angle, aspect;
-  front_search::triangle_shapes(mt, angle, aspect);
+  const front_search::TriangleShapes shapes = front_search::triangle_shapes(mt);
+  const std::vector<double>& angle = shapes.angle;
+  const std::vector<double>& aspect = shapes.aspect;
 
   FrontDistance distances(mt, reference, options.hausdorff);
   ShapeSearchResult result;
@@ -58,14 +59,12 @@ ShapeSearchResult search_front_shape(const MtGraph& graph, std::span<const std::
   };
 
   const std::size_t n = options.triangles;
-  // (The epsilon keeps an exact product, 100 x 1.15, from rounding below its integer.)
-  const auto lo =
-      static_cast<std::size_t>(std::ceil(static_cast<double>(n) * (1.0 - options.tolerance) - 1e-9));
-  const auto hi =
-      static_cast<std::size_t>(std::floor(static_cast<double>(n) * (1.0 + options.tolerance) + 1e-9));
+  const front_search::CountRange range = front_search::count_range(n, options.tolerance);
+  const std::size_t lo = range.lo;
+  const std::size_t hi = range.hi;
   // Chains may pass through counts this far outside the range on their way back into it.
   const std::size_t slack = std::max<std::size_t>(8, hi - lo);
-  const auto in_range = [&](std::size_t c) { return c >= lo && c <= hi; };
+  const auto in_range = [&](std::size_t c) { return range.contains(c); };
   const auto gap = [&](std::size_t c) { return c > n ? c - n : n - c; };
   constexpr double eps = 1e-9;
   const auto better_shape = [&](const Measures& a, const Measures& b) {
@@ -138,27 +137,17 @@ ShapeSearchResult search_front_shape(const MtGraph& graph, std::span<const std::
     }
     // Distance step: refine next to the farthest point, keeping the shape.
     if (current_distance.value > options.hausdorff_goal) {
-      // The applied nodes (samples not in the front) nearest to the farthest point: un-applying
-      // one puts its sample back there.
-      std::vector<std::pair<double, std::uint32_t>> near;
-      for (std::uint32_t j = 1; j < graph.drain(); ++j) {
-        if (front.applied()[j] != 0) {
-          const double r = graph.radius(j);
-          near.emplace_back(r > 0.0 ? distance(graph.position(j), current_distance.farthest) / r
-                                    : std::numeric_limits<double>::infinity(),
-                            j);
-        }
-      }
-      // (Most of the nearest are fine samples whose return refines far too much: up to
-      // 8 first_choices nearest are tried until first_choices fronts in range were measured.)
-      const std::size_t k = std::min(near.size(), 8 * options.first_choices);
-      std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k), near.end());
+      // The applied nodes nearest to the farthest point. (Most of the nearest are fine samples
+      // whose return refines far too much: up to 8 first_choices nearest are tried until
+      // first_choices fronts in range were measured.)
+      const std::vector<std::uint32_t> near = front_search::nearest_applied(
+          graph, front.applied(), current_distance.farthest, 8 * options.first_choices);
       std::size_t tried = 0;
       std::optional<std::pair<Move, Distance>> best;
       Measures best_m{};
-      for (std::size_t i = 0; i < k && tried < options.first_choices; ++i) {
+      for (std::size_t i = 0; i < near.size() && tried < options.first_choices; ++i) {
         const MovingFront::Mark mark = front.mark();
-        const Move move{near[i].second, false};
+        const Move move{near[i], false};
         front.apply(move);
         ++result.chains_evaluated;
         const Measures m = front.measures();
