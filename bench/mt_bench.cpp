@@ -600,6 +600,7 @@ bool parse_own_flags(int& argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  hpdsmt::use_huge_pages(argv);  // as `hpdsmt` does (EMS's child runs with it too)
   if (!parse_own_flags(argc, argv)) return 1;
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
@@ -607,6 +608,8 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("mt_timeout_s", std::to_string(g_timeout_s));
   benchmark::AddCustomContext("mt_void_filling", g_void_filling == VoidFilling::exact ? "exact" : "fragments");
   benchmark::AddCustomContext("data_dir", data_dir().string());
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  benchmark::AddCustomContext("glibc_tunables", tunables != nullptr ? tunables : "");
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

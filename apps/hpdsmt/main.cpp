@@ -15,6 +15,7 @@
 #include "hpdsmt/mesh/hole_filling.h"
 #include "hpdsmt/sampling/poisson_disk.h"
 #include "hpdsmt/util/hash.h"
+#include "hpdsmt/util/memory.h"
 #include "hpdsmt/version.h"
 
 namespace hpdsmt::cli {
@@ -144,6 +145,7 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  hpdsmt::use_huge_pages(argv);  // may re-execute the program once, before anything else
   try {
     return run(argc, argv);
   } catch (...) {

@@ -24,7 +24,8 @@ struct RunResult {
 
 using hpdsmt::test::read_file;
 
-RunResult run(const std::string& args) {
+// `env`: variable assignments put before the command ("NAME=value ").
+RunResult run(const std::string& args, const std::string& env = "") {
   static int counter = 0;
   const std::filesystem::path dir = std::filesystem::path(HPDSMT_TEST_TMP_DIR) / "cli_runs";
   std::filesystem::create_directories(dir);
@@ -32,7 +33,7 @@ RunResult run(const std::string& args) {
   const std::string stem =
       (dir / ("run" + std::to_string(getpid()) + "_" + std::to_string(++counter))).string();
   const std::string cmd =
-      std::string("\"") + HPDSMT_CLI_PATH + "\" " + args + " >\"" + stem + ".out\" 2>\"" + stem + ".err\"";
+      env + "\"" + HPDSMT_CLI_PATH + "\" " + args + " >\"" + stem + ".out\" 2>\"" + stem + ".err\"";
   const int status = std::system(cmd.c_str());
   RunResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -288,6 +289,10 @@ TEST(Cli, BuildWritesAValidatedMtAndRefusesOpenMeshes) {
   r = run("build " + quoted(default_mesh) + " -o " + quoted(again) + " --threads 1 -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(read_file(model), read_file(again)) << "two builds with the same input, options and seed differ";
+  // ... and whatever the page size: without the re-execution for huge pages (util/memory.h).
+  r = run("build " + quoted(default_mesh) + " -o " + quoted(again) + " -q", "HPDSMT_HUGE_PAGES=0 ");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_file(model), read_file(again)) << "the build depends on huge pages";
   r = run("build " + quoted(default_mesh) + " -o " + quoted(again) + " --seed 2 -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(read_file(model), read_file(again));

@@ -19,4 +19,18 @@ namespace hpdsmt {
 /// system does not allow it; the peak then stays the process-wide one.
 bool reset_peak_rss();
 
+/// Transparent huge pages for this process's large allocations. The pipeline's arrays (some
+/// 400 MB for bunny00) faulted in 4 KiB pages cost 0.4-0.7 s of page faults on a virtual
+/// machine; 2 MiB pages cut that to a few hundred faults (docs/build-mt.md, *Huge pages*).
+/// TBB's scalable allocator (CGAL's parallel triangulation) is switched in place. glibc's malloc
+/// reads its switch, the tunable `glibc.malloc.hugetlb=1`, only when a program starts, so this
+/// re-executes the program once (`/proc/self/exe`, the same arguments) with the tunable added to
+/// GLIBC_TUNABLES, when all of these hold: the system gives huge pages on request
+/// (`[madvise]` in /sys/kernel/mm/transparent_hugepage/enabled; with `[always]` it needs no
+/// tunable), GLIBC_TUNABLES does not name `glibc.malloc.hugetlb` already, HPDSMT_HUGE_PAGES is
+/// not `0`, and malloc is glibc's (not under valgrind or a sanitizer). Call it first in main,
+/// before any output or thread. It returns when it does not re-execute (or the exec fails);
+/// nothing computed depends on it.
+void use_huge_pages(char** argv);
+
 }  // namespace hpdsmt
