@@ -79,7 +79,7 @@ using namespace hpdsmt;
 // -- options ------------------------------------------------------------------------------
 
 std::size_t g_max_finest_samples = 200000;
-VoidFilling g_void_filling = VoidFilling::fragments;
+VoidFilling g_void_filling = VoidFilling::exact;
 double g_timeout_s = 1800.0;
 
 // -- cases --------------------------------------------------------------------------------

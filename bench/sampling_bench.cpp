@@ -205,23 +205,23 @@ void BM_EuclideanDartThrowing(benchmark::State& state, MeshCase c) {
   state.counters["rss_start_mb"] = rss_start;
 }
 
-BENCHMARK_CAPTURE(BM_Hierarchy, bunny00, kBunny, VoidFilling::fragments, true)
+BENCHMARK_CAPTURE(BM_Hierarchy, bunny00, kBunny, VoidFilling::exact, true)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3)
     ->UseRealTime();
-BENCHMARK_CAPTURE(BM_Hierarchy, bunny00_as_built, kBunny, VoidFilling::fragments, false)
+BENCHMARK_CAPTURE(BM_Hierarchy, bunny00_as_built, kBunny, VoidFilling::exact, false)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3)
     ->UseRealTime();
-BENCHMARK_CAPTURE(BM_Hierarchy, bunny00_exact_voids, kBunny, VoidFilling::exact, true)
+BENCHMARK_CAPTURE(BM_Hierarchy, bunny00_fragments, kBunny, VoidFilling::fragments, true)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3)
     ->UseRealTime();
-BENCHMARK_CAPTURE(BM_Hierarchy, igea, kIgea, VoidFilling::fragments, true)
+BENCHMARK_CAPTURE(BM_Hierarchy, igea, kIgea, VoidFilling::exact, true)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(2)
     ->UseRealTime();
-BENCHMARK_CAPTURE(BM_Hierarchy, igea_exact_voids, kIgea, VoidFilling::exact, true)
+BENCHMARK_CAPTURE(BM_Hierarchy, igea_fragments, kIgea, VoidFilling::fragments, true)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(2)
     ->UseRealTime();

@@ -58,11 +58,11 @@ void add_void_filling_option(CLI::App& command, VoidFilling& value) {
                                                     {"exact", VoidFilling::exact}};
   command
       .add_option("--void-filling", value,
-                  "How each level finds its uncovered area for the darts: fragments (split the uncovered "
-                  "faces 1-to-4; the default) or exact (the exact uncovered pieces of each face: faster, "
+                  "How each level finds its uncovered area for the darts: exact (the exact uncovered pieces "
+                  "of each face; the default) or fragments (split the uncovered faces 1-to-4: slower, "
                   "other samples with the same properties; docs/sampling.md)")
       ->transform(CLI::CheckedTransformer(names, CLI::ignore_case))
-      ->default_str("fragments");
+      ->default_str("exact");
 }
 
 const char* void_filling_name(VoidFilling value) { return value == VoidFilling::exact ? "exact" : "fragments"; }

@@ -327,7 +327,12 @@ TEST(BuildMtDataFilled, ChineseDragonWithItsHolesFilled) {
   HPDSMT_REQUIRE_DATA(path, "ChineseDragon-10kv.off");
   const LoadedSurface s = load_closed_surface(path, /*fill_holes=*/true);
   ASSERT_EQ(s.holes.holes.size(), 2u);
-  const SamplingResult sampling = sample_hierarchy(s.mesh, {});
+  // The fragments' samples: at seed 1 the exact voids' finest level is not a surface there (the
+  // creases are outside the method's assumptions, and which samplings give a surface is luck;
+  // docs/sampling.md), and this test is about the repair.
+  SamplingOptions fragments;
+  fragments.void_filling = VoidFilling::fragments;
+  const SamplingResult sampling = sample_hierarchy(s.mesh, fragments);
   // Without the repair the finest level's RDT has triangles outside the bounds ...
   std::vector<Vec3> points;
   for (const Sample& x : sampling.samples) points.push_back(x.position);

@@ -285,13 +285,15 @@ void check_thin_plate(const TriangleMesh& mesh, const SamplingResult& r) {
 }
 
 TEST(PoissonDisk, ThinPlateUsesLocalizedNeighbourhoods) {
+  // Two levels: level 1 is filled by the fragments (no balls yet), level 2 by exact voids (the
+  // default), where the rim's points that no sample can take are.
   const TriangleMesh mesh = thin_plate();
   SamplingOptions opt;
   opt.finest_radius = 0.1;
-  opt.coarsest_radius = 0.1;
+  opt.coarsest_radius = 0.1 / 0.95;
   opt.seed = 2;
   const SamplingResult r = sample_hierarchy(mesh, opt);
-  ASSERT_EQ(r.levels.size(), 1u);
+  ASSERT_EQ(r.levels.size(), 2u);
   check_thin_plate(mesh, r);
 }
 
@@ -469,8 +471,9 @@ TEST(PoissonDisk, MisplacedPairCounterReusedCountsAsFresh) {
   EXPECT_GT(misplaced, 0u);  // some sampling has misplaced pairs, so the counts can differ
 }
 
-// The exact void filling (VoidFilling::exact): other samples, the same properties.
-TEST(PoissonDiskExactVoids, SphereTorusAndThinPlateHaveAllProperties) {
+// The fragment void filling (VoidFilling::fragments, the default before 2026-12-23): other
+// samples, the same properties. (The tests above sample with the default, exact voids.)
+TEST(PoissonDiskFragments, SphereTorusAndThinPlateHaveAllProperties) {
   {
     const TriangleMesh mesh = TriangleMesh::from_soup(icosphere(3));
     SamplingOptions opt;
@@ -478,7 +481,7 @@ TEST(PoissonDiskExactVoids, SphereTorusAndThinPlateHaveAllProperties) {
     opt.coarsest_samples = 6;
     opt.ratio = 0.9;
     opt.seed = 3;
-    opt.void_filling = VoidFilling::exact;
+    opt.void_filling = VoidFilling::fragments;
     const SamplingResult r = sample_hierarchy(mesh, opt);
     EXPECT_GE(r.levels.size(), 5u);
     check_hierarchy(mesh, r, 20000, 3);
@@ -492,42 +495,41 @@ TEST(PoissonDiskExactVoids, SphereTorusAndThinPlateHaveAllProperties) {
     SamplingOptions opt;
     opt.finest_radius = 0.3;
     opt.seed = 11;
-    opt.void_filling = VoidFilling::exact;
+    opt.void_filling = VoidFilling::fragments;
     check_hierarchy(mesh, sample_hierarchy(mesh, opt), 20000, 2);
   }
   {
-    // Two levels: level 1 is filled by the fragments (no balls yet), level 2 by exact voids,
-    // where the rim's points that no sample can take are.
+    // One level, filled by the fragments alone, where the rim's points that no sample can take are.
     const TriangleMesh mesh = thin_plate();
     SamplingOptions opt;
     opt.finest_radius = 0.1;
-    opt.coarsest_radius = 0.1 / 0.95;
+    opt.coarsest_radius = 0.1;
     opt.seed = 2;
-    opt.void_filling = VoidFilling::exact;
+    opt.void_filling = VoidFilling::fragments;
     const SamplingResult r = sample_hierarchy(mesh, opt);
-    ASSERT_EQ(r.levels.size(), 2u);
+    ASSERT_EQ(r.levels.size(), 1u);
     check_thin_plate(mesh, r);
   }
 }
 
-TEST(PoissonDiskExactVoids, SharedMeshesFromTheLocalFeatureSize) {
+TEST(PoissonDiskFragments, SharedMeshesFromTheLocalFeatureSize) {
   for (const char* file : {"kitten.off", "elephant.off", "fertility.off"}) {
     HPDSMT_REQUIRE_DATA(path, file);
     const LoadedSurface surface = load_closed_surface(path);
     SamplingOptions opt;
     opt.seed = 17;
-    opt.void_filling = VoidFilling::exact;
+    opt.void_filling = VoidFilling::fragments;
     const SamplingResult r = sample_hierarchy(surface.mesh, opt);
     EXPECT_DOUBLE_EQ(r.finest_radius, r.lfs_min) << file;
     check_hierarchy(surface.mesh, r, 30000, 1);
   }
 }
 
-TEST(PoissonDiskExactVoids, DeterministicAndIndependentOfTheThreadCount) {
+TEST(PoissonDiskFragments, DeterministicAndIndependentOfTheThreadCount) {
   HPDSMT_REQUIRE_DATA(path, "kitten.off");
   const TriangleMesh mesh = load_closed_surface(path).mesh;
   SamplingOptions opt;
-  opt.void_filling = VoidFilling::exact;
+  opt.void_filling = VoidFilling::fragments;
   const SamplingResult many = sample_hierarchy(mesh, opt);
   const SamplingResult again = sample_hierarchy(mesh, opt);
   SamplingResult one;
@@ -535,10 +537,10 @@ TEST(PoissonDiskExactVoids, DeterministicAndIndependentOfTheThreadCount) {
     const tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
     one = sample_hierarchy(mesh, opt);
   }
-  // Not the fragment method's samples.
-  const SamplingResult fragments = sample_hierarchy(mesh);
-  EXPECT_FALSE(fragments.samples.size() == many.samples.size() &&
-               fragments.samples.back().position == many.samples.back().position);
+  // Not the exact voids' samples (the default).
+  const SamplingResult exact = sample_hierarchy(mesh);
+  EXPECT_FALSE(exact.samples.size() == many.samples.size() &&
+               exact.samples.back().position == many.samples.back().position);
   for (const SamplingResult* other : std::array<const SamplingResult*, 2>{&one, &again}) {
     ASSERT_EQ(other->samples.size(), many.samples.size());
     for (std::size_t i = 0; i < many.samples.size(); ++i) {

@@ -49,7 +49,7 @@ struct BuildOptions {
   bool retry_kept = true;
   /// Topology recovery (§6.2): finer levels tried when RDT(P_h) is not homeomorphic to the
   /// input (topology_recovery.h); 0 refuses such an input instead.
-  int topology_recovery_rounds = 8;
+  int topology_recovery_rounds = 16;
   /// Root repair: rounds of dropping the finest-level samples at which RDT(P_h) has
   /// triangles outside the shape bounds (a sharp crease); 0 keeps P_h whole. See
   /// docs/build-mt.md, "Where the root breaks the bounds".

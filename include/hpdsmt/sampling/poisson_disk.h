@@ -47,8 +47,9 @@ struct SamplingOptions {
   /// unresolved (reported; 0 expected).
   int max_fragment_depth = 24;
   /// The void filling; both give a maximal sampling with the same properties, not the same
-  /// samples. `exact` is faster (about a fifth for bunny00's hierarchy).
-  VoidFilling void_filling = VoidFilling::fragments;
+  /// samples. `exact` (the default since 2026-12-23) is faster: about a fifth of bunny00's
+  /// hierarchy (docs/sampling.md, *Exact voids*).
+  VoidFilling void_filling = VoidFilling::exact;
   /// Count the misplaced pairs of every level (§4.1; a diagnostic, not needed to sample).
   bool count_misplaced_pairs = true;
   ProgressCallback progress;
