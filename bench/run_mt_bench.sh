@@ -93,6 +93,9 @@ w(f"- Load average (1, 5, 15 min) before the run: {os.environ['MT_LOAD_BEFORE']}
   "`cpu_s` (the child's user + system time) is given beside them.")
 w(f"- Finest-sample cap `--mt_max_finest_samples` = {ctx.get('mt_max_finest_samples')}, per-case timeout "
   f"{float(ctx.get('mt_timeout_s', 'nan')):g} s, data folder `{ctx.get('data_dir')}`.")
+w(f"- Void filling `{ctx.get('mt_void_filling', 'fragments')}`; GLIBC_TUNABLES "
+  f"`{ctx.get('glibc_tunables', '') or '(none)'}` (huge pages: docs/build-mt.md, *Huge pages*; "
+  "EMS's child runs with the same).")
 w("")
 w("## Method")
 w("")
