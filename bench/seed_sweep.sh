@@ -8,7 +8,9 @@
 # Environment: BUILD_DIR (default build), HPDSMT_DATA_DIR (default ../shared/data),
 # OUT_DIR (default a temporary folder, removed at the end), BUILD_ARGS (more options for
 # hpdsmt build, e.g. "--void-filling exact"), EXTRACT_ARGS (more options for hpdsmt extract,
-# e.g. "--shape-search").
+# e.g. "--shape-search"), ROW_SHAPES=1 (add the row's shape to each extraction as
+# `--min-angle A --max-aspect Q`, for `--distance-search`: 33.58 / 2.24, 34.24 / 2.38 and
+# 30.04 / 2.96).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 hpdsmt="${BUILD_DIR:-build}/bin/hpdsmt"
@@ -26,7 +28,16 @@ for seed in "${seeds[@]}"; do
   drain=$("$hpdsmt" build "$input" -o "$out/s$seed.hmt" --seed "$seed" -q --json "${build_args[@]}" |
     python3 -c "import json, sys; print(json.load(sys.stdin)['drain_triangles'])")
   for n in 148 388 736; do
-    "$hpdsmt" extract "$out/s$seed.hmt" -o "$out/s${seed}_$n.off" --triangles "$n" "${extract_args[@]}" > /dev/null
+    row_shape=()
+    if [ "${ROW_SHAPES:-0}" = 1 ]; then
+      case $n in
+        148) row_shape=(--min-angle 33.58 --max-aspect 2.24) ;;
+        388) row_shape=(--min-angle 34.24 --max-aspect 2.38) ;;
+        736) row_shape=(--min-angle 30.04 --max-aspect 2.96) ;;
+      esac
+    fi
+    "$hpdsmt" extract "$out/s$seed.hmt" -o "$out/s${seed}_$n.off" --triangles "$n" "${extract_args[@]}" \
+      "${row_shape[@]}" > /dev/null
     "$hpdsmt" stats "$out/s${seed}_$n.off" --reference "$input" --json | python3 -c "
 import json, sys
 s = json.load(sys.stdin)

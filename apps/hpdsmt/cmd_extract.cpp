@@ -283,7 +283,8 @@ int run_extract(const ExtractArgs& args) {
     take(dsearch->applied);
     dsearch_json = {{"reference", to_input ? "input mesh" : "root front"},
                     {"tolerance", args.tolerance},
-                    {"start_factor", args.start_factor},
+                    {"start_factor", dsearch->start_factor},
+                    {"start_tries", dsearch->start_tries},
                     {"min_angle_kept", dsearch->min_angle},
                     {"max_aspect_ratio_kept", dsearch->max_aspect},
                     {"uniform", measures(dsearch->uniform)},
@@ -384,6 +385,12 @@ int run_extract(const ExtractArgs& args) {
     std::printf("triangle budget %zu: uniform level %u (%zu triangles)\n", *args.triangles, budget->level,
                 budget->triangles);
   if (dsearch) {
+    if (dsearch->start_tries > 0) {
+      std::printf(
+          "distance search: nothing in range from the start front of %g N; %zu other start(s) tried, "
+          "the result from %g N\n",
+          args.start_factor, dsearch->start_tries, dsearch->start_factor);
+    }
     std::printf("distance search (%s, %zu steps from %zu triangles): uniform %zu triangles, Hausdorff %.3f%% -> "
                 "%zu triangles, %.3f%% of the diagonal; min angle %.2f -> %.2f deg, max aspect %.3f -> %.3f%s\n",
                 dsearch_json["reference"].get<std::string>().c_str(), dsearch->steps, dsearch->start.triangles,
@@ -468,7 +475,8 @@ Runner add_extract_command(CLI::App& app) {
                 "distance (to --mesh, else the root front), keeping the shape of the uniform front of N; "
                 "with --shape-search, the shape search starts from its front");
   sub->add_option("--start-factor", args->start_factor,
-                  "Distance search: start from the uniform front closest to F N triangles")
+                  "Distance search: start from the uniform front closest to F N triangles (then from 2, 3, "
+                  "1.5 and 4 N while no front in range keeps the shape)")
       ->default_val(2.5)
       ->check(CLI::Range(1.0, 1000.0))
       ->needs(distance_search);

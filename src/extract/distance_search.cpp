@@ -33,6 +33,10 @@ std::vector<std::uint8_t> uniform_applied(const MtGraph& graph, std::size_t tria
   return extract_static(graph, filter).applied;
 }
 
+// One search from the start front of options.start_factor (search_front_distance validates).
+DistanceSearchResult search_from_start(const MtGraph& graph, const TriangleSoup& reference,
+                                       const DistanceSearchOptions& options);
+
 }  // namespace
 
 DistanceSearchResult search_front_distance(const MtGraph& graph, const TriangleSoup& reference,
@@ -50,6 +54,36 @@ DistanceSearchResult search_front_distance(const MtGraph& graph, const TriangleS
   if (!std::isnan(options.max_aspect) && !(options.max_aspect >= 1.0 && std::isfinite(options.max_aspect))) {
     throw InvalidArgument("distance search: the maximum aspect ratio must be at least 1");
   }
+  DistanceSearchResult result = search_from_start(graph, reference, options);
+  result.start_factor = options.start_factor;
+  // No front in range with the shape kept (a floor asked for that the start front's triangles
+  // are far from, and the coarsening never removes them): the other start fronts, in order.
+  for (std::size_t i = 0; !result.in_range && i < options.other_start_factors.size(); ++i) {
+    const double f = options.other_start_factors[i];
+    if (!(f >= 1.0 && f <= 1000.0)) {
+      throw InvalidArgument("distance search: the start factors must be in [1, 1000]");
+    }
+    if (f == options.start_factor) continue;
+    DistanceSearchOptions other = options;
+    other.start_factor = f;
+    DistanceSearchResult again = search_from_start(graph, reference, other);
+    ++result.start_tries;
+    if (again.in_range) {
+      again.start_factor = f;
+      again.start_tries = result.start_tries;
+      again.moves_evaluated += result.moves_evaluated;
+      result = std::move(again);
+    } else {
+      result.moves_evaluated += again.moves_evaluated;
+    }
+  }
+  return result;
+}
+
+namespace {
+
+DistanceSearchResult search_from_start(const MtGraph& graph, const TriangleSoup& reference,
+                                       const DistanceSearchOptions& options) {
   const MultiTriangulation& mt = graph.mt();
   const front_search::TriangleShapes shapes = front_search::triangle_shapes(mt);
   const std::vector<double>& angle = shapes.angle;
@@ -327,5 +361,7 @@ DistanceSearchResult search_front_distance(const MtGraph& graph, const TriangleS
   report_progress(options.progress, "distance search", 1.0);
   return result;
 }
+
+}  // namespace
 
 }  // namespace hpdsmt

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <iostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "extract_test_support.h"
@@ -135,6 +136,69 @@ TEST(DistanceSearch, KeepsTheMinimumAngleAskedFor) {
   for (const double angle : {30.0, 36.0}) (void)check_searches(f, {budgets.back()}, angle, false);
 }
 
+// The other start fronts run only when the first finds nothing in range, in their order; the
+// result is then the first of them that does, or, if none does, the first start's (the uniform
+// front, out of range). On the torus at its smallest budget: which single starts meet which
+// floors, then a search from a start that does not, with others that do.
+TEST(DistanceSearch, OtherStartsOnlyWhenTheFirstFindsNothing) {
+  const test::MtFixture& f = test::torus_mt();
+  const MtGraph& g = *f.graph;
+  const TriangleSoup root = front_mesh(f.mt, g.created(f.mt.root())).mesh;
+  const std::size_t n = test::budgets_between_drain_and_root(*f.graph, 3, 1.0 / 3.0).front();
+  const auto search = [&](double start, double angle, std::vector<double> others) {
+    DistanceSearchOptions options;
+    options.triangles = n;
+    options.start_factor = start;
+    options.other_start_factors = std::move(others);
+    options.min_angle = angle;
+    options.hausdorff.min_samples = 4000;
+    return search_front_distance(g, root, options);
+  };
+  const std::vector<double> factors{1.5, 2.0, 2.5, 3.0, 4.0};
+  bool tested = false;
+  for (const double floor : {33.5, 34.0, 35.0, 36.0}) {
+    std::vector<DistanceSearchResult> single;
+    for (const double s : factors) {
+      single.push_back(search(s, floor, {}));
+      EXPECT_EQ(single.back().start_tries, 0u);
+      EXPECT_EQ(single.back().start_factor, s);
+    }
+    // A start that finds nothing, followed by all the others in their order.
+    for (std::size_t k = 0; k < factors.size(); ++k) {
+      if (single[k].in_range) continue;
+      std::vector<double> others;
+      for (std::size_t i = 0; i < factors.size(); ++i) {
+        if (i != k) others.push_back(factors[i]);
+      }
+      const DistanceSearchResult r = search(factors[k], floor, others);
+      std::size_t expected_tries = 0;
+      std::size_t winner = factors.size();
+      for (std::size_t i = 0; i < factors.size() && winner == factors.size(); ++i) {
+        if (i == k) continue;
+        ++expected_tries;
+        if (single[i].in_range) winner = i;
+      }
+      const std::string what =
+          "floor " + std::to_string(floor) + ", first start " + std::to_string(factors[k]);
+      EXPECT_EQ(r.start_tries, expected_tries) << what;
+      EXPECT_EQ(r.in_range, winner != factors.size()) << what;
+      if (winner != factors.size()) {
+        EXPECT_EQ(r.start_factor, factors[winner]) << what;
+        EXPECT_EQ(r.applied, single[winner].applied) << what;
+        tested = true;
+        std::cout << "[ distance ] torus budget " << n << ", " << what << ": nothing in range; the front of "
+                  << factors[winner] << " N after " << r.start_tries << " other start(s)\n";
+      } else {
+        EXPECT_EQ(r.applied, single[k].applied) << what;  // the uniform front
+      }
+      break;  // one failing start per floor
+    }
+    if (tested) break;
+  }
+  EXPECT_TRUE(tested)
+      << "no floor where one start finds nothing and another finds a front: the case tests nothing";
+}
+
 TEST(DistanceSearch, RefusesBadOptions) {
   const test::MtFixture& f = test::sphere_mt();
   const MtGraph& g = *f.graph;
@@ -146,6 +210,8 @@ TEST(DistanceSearch, RefusesBadOptions) {
         DistanceSearchOptions{.triangles = 100, .tolerance = -0.1},
         DistanceSearchOptions{.triangles = 100, .start_factor = 0.5},
         DistanceSearchOptions{.triangles = 100, .start_factor = NAN},
+        // (Another start is validated when it runs: a floor no front meets makes them run.)
+        DistanceSearchOptions{.triangles = 100, .other_start_factors = {0.5}, .min_angle = 60.0},
         DistanceSearchOptions{.triangles = 100, .min_angle = 61.0},
         DistanceSearchOptions{.triangles = 100, .max_aspect = 0.5},
         DistanceSearchOptions{.triangles = 100, .hausdorff = {.min_samples = 0}}}) {
