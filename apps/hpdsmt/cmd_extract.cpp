@@ -387,8 +387,8 @@ int run_extract(const ExtractArgs& args) {
   if (dsearch) {
     if (dsearch->start_tries > 0) {
       std::printf(
-          "distance search: nothing in range from the start front of %g N; %zu other start(s) tried, "
-          "the result from %g N\n",
+          "distance search: no front in range as close as the uniform one from the start front of %g N; "
+          "%zu other start(s) tried, the result from %g N\n",
           args.start_factor, dsearch->start_tries, dsearch->start_factor);
     }
     std::printf("distance search (%s, %zu steps from %zu triangles): uniform %zu triangles, Hausdorff %.3f%% -> "
@@ -476,7 +476,7 @@ Runner add_extract_command(CLI::App& app) {
                 "with --shape-search, the shape search starts from its front");
   sub->add_option("--start-factor", args->start_factor,
                   "Distance search: start from the uniform front closest to F N triangles (then from 2, 3, "
-                  "1.5 and 4 N while no front in range keeps the shape)")
+                  "1.5 and 4 N while no front in range keeps the shape as close as the uniform one)")
       ->default_val(2.5)
       ->check(CLI::Range(1.0, 1000.0))
       ->needs(distance_search);

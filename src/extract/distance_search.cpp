@@ -56,9 +56,16 @@ DistanceSearchResult search_front_distance(const MtGraph& graph, const TriangleS
   }
   DistanceSearchResult result = search_from_start(graph, reference, options);
   result.start_factor = options.start_factor;
-  // No front in range with the shape kept (a floor asked for that the start front's triangles
-  // are far from, and the coarsening never removes them): the other start fronts, in order.
-  for (std::size_t i = 0; !result.in_range && i < options.other_start_factors.size(); ++i) {
+  // No front in range with the shape kept, or only fronts farther than the uniform one (a
+  // floor asked for that the start front's triangles are far from: the coarsening keeps or
+  // improves the shape only where it coarsens, and a triangle below the floor that it never
+  // removes keeps every front below it): the other start fronts, in order, until one does as
+  // well as that; the result is the closest front in range that any of them found.
+  const auto good = [](const DistanceSearchResult& r) {
+    return r.in_range && r.end.hausdorff <= r.uniform.hausdorff;
+  };
+  std::size_t tries = 0, moves = result.moves_evaluated;
+  for (std::size_t i = 0; !good(result) && i < options.other_start_factors.size(); ++i) {
     const double f = options.other_start_factors[i];
     if (!(f >= 1.0 && f <= 1000.0)) {
       throw InvalidArgument("distance search: the start factors must be in [1, 1000]");
@@ -67,16 +74,15 @@ DistanceSearchResult search_front_distance(const MtGraph& graph, const TriangleS
     DistanceSearchOptions other = options;
     other.start_factor = f;
     DistanceSearchResult again = search_from_start(graph, reference, other);
-    ++result.start_tries;
-    if (again.in_range) {
+    ++tries;
+    moves += again.moves_evaluated;
+    if (again.in_range && (!result.in_range || again.end.hausdorff < result.end.hausdorff)) {
       again.start_factor = f;
-      again.start_tries = result.start_tries;
-      again.moves_evaluated += result.moves_evaluated;
       result = std::move(again);
-    } else {
-      result.moves_evaluated += again.moves_evaluated;
     }
   }
+  result.start_tries = tries;
+  result.moves_evaluated = moves;
   return result;
 }
 

@@ -40,6 +40,8 @@ int check_searches(const test::MtFixture& f, const std::vector<std::size_t>& bud
     DistanceSearchOptions options;
     options.triangles = n;
     options.min_angle = min_angle;
+    // (The other starts, when a floor is not met from the first: OtherStartsOnlyWhen... below.)
+    if (!std::isnan(min_angle)) options.other_start_factors.clear();
     options.hausdorff.min_samples = 4000;  // fewer than the default 20,000: test time
     const DistanceSearchResult r = search_front_distance(g, root, options);
     const std::string invalid = check_front(g, r.applied);
@@ -136,11 +138,13 @@ TEST(DistanceSearch, KeepsTheMinimumAngleAskedFor) {
   for (const double angle : {30.0, 36.0}) (void)check_searches(f, {budgets.back()}, angle, false);
 }
 
-// The other start fronts run only when the first finds nothing in range, in their order; the
-// result is then the first of them that does, or, if none does, the first start's (the uniform
-// front, out of range). On the torus at its smallest budget: which single starts meet which
-// floors, then a search from a start that does not, with others that do.
-TEST(DistanceSearch, OtherStartsOnlyWhenTheFirstFindsNothing) {
+// The other start fronts run only when the first finds no front in range, or only fronts
+// farther than the uniform one, in their order, until one finds a front in range no farther than
+// the uniform one; the result is the closest front in range that any of them found (the uniform
+// front, out of range, when none did). On the torus at its smallest budget: what each start finds
+// alone for a few floors, then a search from a start that does not do as well as the uniform
+// front, with the others after it.
+TEST(DistanceSearch, OtherStartsOnlyWhenTheFirstFindsNothingAsClose) {
   const test::MtFixture& f = test::torus_mt();
   const MtGraph& g = *f.graph;
   const TriangleSoup root = front_mesh(f.mt, g.created(f.mt.root())).mesh;
@@ -154,6 +158,9 @@ TEST(DistanceSearch, OtherStartsOnlyWhenTheFirstFindsNothing) {
     options.hausdorff.min_samples = 4000;
     return search_front_distance(g, root, options);
   };
+  const auto good = [](const DistanceSearchResult& r) {
+    return r.in_range && r.end.hausdorff <= r.uniform.hausdorff;
+  };
   const std::vector<double> factors{1.5, 2.0, 2.5, 3.0, 4.0};
   bool tested = false;
   for (const double floor : {33.5, 34.0, 35.0, 36.0}) {
@@ -163,40 +170,48 @@ TEST(DistanceSearch, OtherStartsOnlyWhenTheFirstFindsNothing) {
       EXPECT_EQ(single.back().start_tries, 0u);
       EXPECT_EQ(single.back().start_factor, s);
     }
-    // A start that finds nothing, followed by all the others in their order.
+    // A start that does not do as well as the uniform front, followed by all the others.
     for (std::size_t k = 0; k < factors.size(); ++k) {
-      if (single[k].in_range) continue;
+      if (good(single[k])) continue;
       std::vector<double> others;
       for (std::size_t i = 0; i < factors.size(); ++i) {
         if (i != k) others.push_back(factors[i]);
       }
       const DistanceSearchResult r = search(factors[k], floor, others);
-      std::size_t expected_tries = 0;
-      std::size_t winner = factors.size();
-      for (std::size_t i = 0; i < factors.size() && winner == factors.size(); ++i) {
+      std::size_t tries = 0;
+      std::size_t best = single[k].in_range ? k : factors.size();
+      for (std::size_t i = 0; i < factors.size(); ++i) {
         if (i == k) continue;
-        ++expected_tries;
-        if (single[i].in_range) winner = i;
+        ++tries;
+        if (single[i].in_range &&
+            (best == factors.size() || single[i].end.hausdorff < single[best].end.hausdorff)) {
+          best = i;
+        }
+        if (good(single[i])) break;
       }
       const std::string what =
           "floor " + std::to_string(floor) + ", first start " + std::to_string(factors[k]);
-      EXPECT_EQ(r.start_tries, expected_tries) << what;
-      EXPECT_EQ(r.in_range, winner != factors.size()) << what;
-      if (winner != factors.size()) {
-        EXPECT_EQ(r.start_factor, factors[winner]) << what;
-        EXPECT_EQ(r.applied, single[winner].applied) << what;
-        tested = true;
-        std::cout << "[ distance ] torus budget " << n << ", " << what << ": nothing in range; the front of "
-                  << factors[winner] << " N after " << r.start_tries << " other start(s)\n";
+      EXPECT_EQ(r.start_tries, tries) << what;
+      EXPECT_EQ(r.in_range, best != factors.size()) << what;
+      if (best != factors.size()) {
+        EXPECT_EQ(r.start_factor, factors[best]) << what;
+        EXPECT_EQ(r.applied, single[best].applied) << what;
+        EXPECT_GE(test::measure(g, r.applied, root, {.min_samples = 4000}).min_angle_deg, floor) << what;
+        if (best != k) tested = true;
+        std::cout << "[ distance ] torus budget " << n << ", " << what << ": "
+                  << (single[k].in_range ? "farther than the uniform front" : "nothing in range")
+                  << "; the front of " << factors[best] << " N after " << r.start_tries
+                  << " other start(s)\n";
       } else {
         EXPECT_EQ(r.applied, single[k].applied) << what;  // the uniform front
       }
-      break;  // one failing start per floor
+      break;  // one such start per floor
     }
     if (tested) break;
   }
   EXPECT_TRUE(tested)
-      << "no floor where one start finds nothing and another finds a front: the case tests nothing";
+      << "no floor where one start does worse than the uniform front and another finds a front: the case "
+         "tests nothing";
 }
 
 TEST(DistanceSearch, RefusesBadOptions) {

@@ -28,9 +28,11 @@ struct DistanceSearchOptions {
   /// The coarsening starts from the uniform front whose count is closest to start_factor N
   /// (at least 1: 1 only keeps the uniform front closest to N when it is in range).
   double start_factor = 2.5;
-  /// When no front in range keeps the shape from that start (a floor asked for that the start
-  /// front's triangles are far from), the search runs again from these, in order, until one
-  /// finds a front in range. Empty: no other start.
+  /// When no front in range keeps the shape from that start, or only fronts farther than the
+  /// uniform front closest to N (a floor asked for that the start front's triangles are far
+  /// from), the search runs again from these, in order, until one finds a front in range no
+  /// farther than the uniform one; the result is the closest front in range found by any of
+  /// them. Empty: no other start.
   std::vector<double> other_start_factors{2.0, 3.0, 1.5, 4.0};
   /// Run the shape search (search_front_shape, default options) on the start front first, so
   /// that the coarsening starts from better triangles than the uniform front's.
@@ -67,7 +69,7 @@ struct DistanceSearchResult {
   std::size_t polish_steps = 0;     ///< samples put back by the polish
   std::size_t moves_evaluated = 0;  ///< candidate coarsenings whose distance was estimated (all starts)
   double start_factor = 0.0;        ///< the start factor of the result's search
-  std::size_t start_tries = 0;      ///< searches from other_start_factors (0: the first start did)
+  std::size_t start_tries = 0;      ///< searches from other_start_factors (0: the first start only)
 };
 
 /// Throws InvalidArgument when N is 0 or the options are out of range.
