@@ -178,34 +178,34 @@ Runner add_build_command(CLI::App& app) {
   sub->add_option("mesh", args->input, "Input closed mesh")->required()->check(CLI::ExistingFile);
   sub->add_option("-o,--output", args->output, "Output .hmt file")->required();
   sub->add_option("--ratio", args->sampling.ratio, "Radius ratio c between levels")
-      ->default_val(0.95)
+      ->default_val(SamplingOptions{}.ratio)
       ->check(CLI::Range(0.5, 0.99));
   sub->add_option("--finest-radius", args->sampling.finest_radius,
                   "Finest radius r_h (0: smallest local feature size at the vertices)")
       ->default_val(0.0)
       ->check(non_negative_number());
-  sub->add_option("--seed", args->sampling.seed, "Random seed")->default_val(1);
+  sub->add_option("--seed", args->sampling.seed, "Random seed")->default_val(SamplingOptions{}.seed);
   add_void_filling_option(*sub, args->sampling.void_filling);
   sub->add_option("--dense-steps", args->build.dense_subdivisions,
                   "sqrt3 steps from T_0 to the dense mesh (2 as in the paper; 4 resolves the Voronoi cells "
                   "better: smaller drain, about 10x slower)")
-      ->default_val(2)
+      ->default_val(BuildOptions{}.dense_subdivisions)
       ->check(CLI::Range(1, 6));
   sub->add_flag("!--no-shape-bound", args->build.enforce_shape_bound,
                 "Accept removals whose new triangles break the bounds of Proposition 4 (for experiments)");
   sub->add_option("--recovery-rounds", args->build.topology_recovery_rounds,
                   "Finer levels topology recovery may add when the finest level's restricted Delaunay "
                   "triangulation is not homeomorphic to the input (0: refuse such an input)")
-      ->default_val(8)
+      ->default_val(BuildOptions{}.topology_recovery_rounds)
       ->check(CLI::Range(0, 32));
   sub->add_option("--root-repair-rounds", args->build.root_repair_rounds,
                   "Rounds of dropping finest-level samples at which the finest level's restricted Delaunay "
                   "triangulation breaks the shape bounds (sharp creases; 0: keep them all)")
-      ->default_val(4)
+      ->default_val(BuildOptions{}.root_repair_rounds)
       ->check(CLI::Range(0, 16));
   sub->add_option("--refinement-levels", args->build.refinement_levels,
                   "n_r: cluster refinement steps allowed per removal (§6.4.1; 0: none)")
-      ->default_val(4)
+      ->default_val(BuildOptions{}.refinement_levels)
       ->check(CLI::Range(0, 8));
   sub->add_flag("!--conflicts-leave-clustering", args->build.conflicts_stay_in_clustering,
                 "The paper's literal Algorithm 1: a vertex that cannot be removed leaves the Voronoi clustering "

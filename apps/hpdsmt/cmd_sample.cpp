@@ -150,7 +150,7 @@ Runner add_sample_command(CLI::App& app) {
   sub->add_option("mesh", args->input, "Input closed mesh")->required()->check(CLI::ExistingFile);
   sub->add_option("-o,--output", args->output, "Output PLY: x y z level radius alpha beta face u v")->required();
   sub->add_option("--ratio", args->options.ratio, "Radius ratio c between levels")
-      ->default_val(0.95)
+      ->default_val(SamplingOptions{}.ratio)
       ->check(CLI::Range(0.5, 0.99));
   sub->add_option("--finest-radius", args->options.finest_radius,
                   "Finest radius r_h (0: smallest local feature size at the vertices)")
@@ -162,12 +162,12 @@ Runner add_sample_command(CLI::App& app) {
       ->check(non_negative_number());
   sub->add_option("--coarsest-samples", args->options.coarsest_samples,
                   "About how many samples the coarsest level has")
-      ->default_val(8)
+      ->default_val(SamplingOptions{}.coarsest_samples)
       ->check(positive_number());
-  sub->add_option("--seed", args->options.seed, "Random seed")->default_val(1);
+  sub->add_option("--seed", args->options.seed, "Random seed")->default_val(SamplingOptions{}.seed);
   sub->add_option("--budget", args->options.sample_budget,
                   "Refuse a finest level of more than BUDGET x input vertices samples")
-      ->default_val(20.0)
+      ->default_val(SamplingOptions{}.sample_budget)
       ->check(positive_number());
   sub->add_flag("--force", args->options.force, "Sample even over the budget");
   add_void_filling_option(*sub, args->options.void_filling);

@@ -12,6 +12,8 @@
 #include <sstream>
 
 #include "hpdsmt/io/mesh_io.h"
+#include "hpdsmt/mt/build_mt.h"
+#include "hpdsmt/sampling/poisson_disk.h"
 #include "hpdsmt/mesh/validation.h"
 #include "test_paths.h"
 
@@ -284,6 +286,20 @@ TEST(Cli, BuildWritesAValidatedMtAndRefusesOpenMeshes) {
   EXPECT_EQ(j["nodes"].get<std::size_t>(), j["removed"].get<std::size_t>() + 2);  // root + removals + drain
   EXPECT_LT(j["drain_triangles"].get<std::size_t>(), j["root_triangles"].get<std::size_t>());
   EXPECT_TRUE(j.contains("timings"));  // in the report, not in the file (below)
+  // Without options the command builds with the library's defaults.
+  const hpdsmt::SamplingOptions sampling_defaults;
+  const hpdsmt::BuildOptions build_defaults;
+  const nlohmann::json& used = j["options"];
+  EXPECT_EQ(used["ratio"].get<double>(), sampling_defaults.ratio);
+  EXPECT_EQ(used["seed"].get<std::uint64_t>(), sampling_defaults.seed);
+  EXPECT_EQ(used["void_filling"].get<std::string>(),
+            sampling_defaults.void_filling == hpdsmt::VoidFilling::exact ? "exact" : "fragments");
+  EXPECT_EQ(used["dense_steps"].get<int>(), build_defaults.dense_subdivisions);
+  EXPECT_EQ(used["refinement_levels"].get<int>(), build_defaults.refinement_levels);
+  EXPECT_EQ(used["recovery_rounds"].get<int>(), build_defaults.topology_recovery_rounds);
+  EXPECT_EQ(used["root_repair_rounds"].get<int>(), build_defaults.root_repair_rounds);
+  EXPECT_EQ(used["retry_kept"].get<bool>(), build_defaults.retry_kept);
+  EXPECT_EQ(used["conflicts_stay_in_clustering"].get<bool>(), build_defaults.conflicts_stay_in_clustering);
   // Same input, options and seed: the same bytes, whatever the thread count; another seed differs.
   const auto again = dir / "again.hmt";
   r = run("build " + quoted(default_mesh) + " -o " + quoted(again) + " --threads 1 -q");
