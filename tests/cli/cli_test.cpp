@@ -12,9 +12,9 @@
 #include <sstream>
 
 #include "hpdsmt/io/mesh_io.h"
+#include "hpdsmt/mesh/validation.h"
 #include "hpdsmt/mt/build_mt.h"
 #include "hpdsmt/sampling/poisson_disk.h"
-#include "hpdsmt/mesh/validation.h"
 #include "test_paths.h"
 
 namespace {
