@@ -34,8 +34,11 @@ std::vector<std::uint8_t> uniform_applied(const MtGraph& graph, std::size_t tria
 }
 
 // One search from the start front of options.start_factor (search_front_distance validates).
+// The triangles' shapes and the fixed-sample distance (with the distances of the MT triangles'
+// own samples it has computed so far) serve every start.
 DistanceSearchResult search_from_start(const MtGraph& graph, const TriangleSoup& reference,
-                                       const DistanceSearchOptions& options);
+                                       const DistanceSearchOptions& options,
+                                       const front_search::TriangleShapes& shapes, FrontDistance& distances);
 
 }  // namespace
 
@@ -54,7 +57,14 @@ DistanceSearchResult search_front_distance(const MtGraph& graph, const TriangleS
   if (!std::isnan(options.max_aspect) && !(options.max_aspect >= 1.0 && std::isfinite(options.max_aspect))) {
     throw InvalidArgument("distance search: the maximum aspect ratio must be at least 1");
   }
-  DistanceSearchResult result = search_from_start(graph, reference, options);
+  for (const double f : options.other_start_factors) {
+    if (!(f >= 1.0 && f <= 1000.0)) {
+      throw InvalidArgument("distance search: the start factors must be in [1, 1000]");
+    }
+  }
+  const front_search::TriangleShapes shapes = front_search::triangle_shapes(graph.mt());
+  FrontDistance distances(graph.mt(), reference, options.hausdorff);
+  DistanceSearchResult result = search_from_start(graph, reference, options, shapes, distances);
   result.start_factor = options.start_factor;
   // No front in range with the shape kept, or only fronts farther than the uniform one (a
   // floor asked for that the start front's triangles are far from: the coarsening keeps or
@@ -67,13 +77,10 @@ DistanceSearchResult search_front_distance(const MtGraph& graph, const TriangleS
   std::size_t tries = 0, moves = result.moves_evaluated;
   for (std::size_t i = 0; !good(result) && i < options.other_start_factors.size(); ++i) {
     const double f = options.other_start_factors[i];
-    if (!(f >= 1.0 && f <= 1000.0)) {
-      throw InvalidArgument("distance search: the start factors must be in [1, 1000]");
-    }
     if (f == options.start_factor) continue;
     DistanceSearchOptions other = options;
     other.start_factor = f;
-    DistanceSearchResult again = search_from_start(graph, reference, other);
+    DistanceSearchResult again = search_from_start(graph, reference, other, shapes, distances);
     ++tries;
     moves += again.moves_evaluated;
     if (again.in_range && (!result.in_range || again.end.hausdorff < result.end.hausdorff)) {
@@ -89,9 +96,9 @@ DistanceSearchResult search_front_distance(const MtGraph& graph, const TriangleS
 namespace {
 
 DistanceSearchResult search_from_start(const MtGraph& graph, const TriangleSoup& reference,
-                                       const DistanceSearchOptions& options) {
+                                       const DistanceSearchOptions& options,
+                                       const front_search::TriangleShapes& shapes, FrontDistance& distances) {
   const MultiTriangulation& mt = graph.mt();
-  const front_search::TriangleShapes shapes = front_search::triangle_shapes(mt);
   const std::vector<double>& angle = shapes.angle;
   const std::vector<double>& aspect = shapes.aspect;
 
@@ -100,7 +107,6 @@ DistanceSearchResult search_from_start(const MtGraph& graph, const TriangleSoup&
   const std::size_t lo = range.lo;
   const auto in_range = [&](std::size_t c) { return range.contains(c); };
 
-  FrontDistance distances(mt, reference, options.hausdorff);
   DistanceSearchResult result;
 
   // The uniform front closest to N: the shape floor, and the result unless a better one is found.

@@ -225,8 +225,7 @@ TEST(DistanceSearch, RefusesBadOptions) {
         DistanceSearchOptions{.triangles = 100, .tolerance = -0.1},
         DistanceSearchOptions{.triangles = 100, .start_factor = 0.5},
         DistanceSearchOptions{.triangles = 100, .start_factor = NAN},
-        // (Another start is validated when it runs: a floor no front meets makes them run.)
-        DistanceSearchOptions{.triangles = 100, .other_start_factors = {0.5}, .min_angle = 60.0},
+        DistanceSearchOptions{.triangles = 100, .other_start_factors = {0.5}},
         DistanceSearchOptions{.triangles = 100, .min_angle = 61.0},
         DistanceSearchOptions{.triangles = 100, .max_aspect = 0.5},
         DistanceSearchOptions{.triangles = 100, .hausdorff = {.min_samples = 0}}}) {
