@@ -606,7 +606,7 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::AddCustomContext("mt_max_finest_samples", std::to_string(g_max_finest_samples));
   benchmark::AddCustomContext("mt_timeout_s", std::to_string(g_timeout_s));
-  benchmark::AddCustomContext("mt_void_filling", g_void_filling == VoidFilling::exact ? "exact" : "fragments");
+  benchmark::AddCustomContext("mt_void_filling", void_filling_name(g_void_filling));
   benchmark::AddCustomContext("data_dir", data_dir().string());
   const char* tunables = std::getenv("GLIBC_TUNABLES");
   benchmark::AddCustomContext("glibc_tunables", tunables != nullptr ? tunables : "");

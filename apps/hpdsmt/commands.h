@@ -58,8 +58,6 @@ namespace hpdsmt::cli {
 
 /// `--void-filling fragments|exact` for the commands that sample.
 void add_void_filling_option(CLI::App& command, VoidFilling& value);
-/// Its name, for --json reports and the .hmt metadata.
-const char* void_filling_name(VoidFilling value);
 /// `--fill-holes` for the commands that read a closed surface.
 void add_fill_holes_flag(CLI::App& command, bool& flag);
 /// The holes filled, for --json reports and the .hmt metadata.

@@ -54,18 +54,17 @@ CLI::Validator positive_number() { return number_check(false); }
 CLI::Validator non_negative_number() { return number_check(true); }
 
 void add_void_filling_option(CLI::App& command, VoidFilling& value) {
-  const std::map<std::string, VoidFilling> names = {{"fragments", VoidFilling::fragments},
-                                                    {"exact", VoidFilling::exact}};
+  std::map<std::string, VoidFilling> names;
+  for (const VoidFilling v : {VoidFilling::fragments, VoidFilling::exact}) names.emplace(void_filling_name(v), v);
   command
       .add_option("--void-filling", value,
                   "How each level finds its uncovered area for the darts: exact (the exact uncovered pieces "
                   "of each face; the default) or fragments (split the uncovered faces 1-to-4: slower, "
                   "other samples with the same properties; docs/sampling.md)")
       ->transform(CLI::CheckedTransformer(names, CLI::ignore_case))
-      ->default_str("exact");
+      ->default_str(void_filling_name(SamplingOptions{}.void_filling));
 }
 
-const char* void_filling_name(VoidFilling value) { return value == VoidFilling::exact ? "exact" : "fragments"; }
 
 void add_fill_holes_flag(CLI::App& command, bool& flag) {
   command.add_flag(

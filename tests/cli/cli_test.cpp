@@ -292,8 +292,7 @@ TEST(Cli, BuildWritesAValidatedMtAndRefusesOpenMeshes) {
   const nlohmann::json& used = j["options"];
   EXPECT_EQ(used["ratio"].get<double>(), sampling_defaults.ratio);
   EXPECT_EQ(used["seed"].get<std::uint64_t>(), sampling_defaults.seed);
-  EXPECT_EQ(used["void_filling"].get<std::string>(),
-            sampling_defaults.void_filling == hpdsmt::VoidFilling::exact ? "exact" : "fragments");
+  EXPECT_EQ(used["void_filling"].get<std::string>(), hpdsmt::void_filling_name(sampling_defaults.void_filling));
   EXPECT_EQ(used["dense_steps"].get<int>(), build_defaults.dense_subdivisions);
   EXPECT_EQ(used["refinement_levels"].get<int>(), build_defaults.refinement_levels);
   EXPECT_EQ(used["recovery_rounds"].get<int>(), build_defaults.topology_recovery_rounds);

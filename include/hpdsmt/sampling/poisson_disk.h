@@ -24,9 +24,14 @@ namespace hpdsmt {
 
 /// How a level's uncovered area is found for the darts (docs/sampling.md, "Void filling").
 enum class VoidFilling {
-  fragments,  ///< split the uncovered faces 1-to-4 until the fragments are covered (default)
-  exact       ///< the exact uncovered pieces of each face (hulls of their corners), then fragments
+  fragments,  ///< split the uncovered faces 1-to-4 until the fragments are covered
+  exact       ///< the exact uncovered pieces of each face (hulls of their corners), then fragments (default)
 };
+
+/// Its name, as `--void-filling` takes it and the reports and the .hmt metadata write it.
+[[nodiscard]] constexpr const char* void_filling_name(VoidFilling value) noexcept {
+  return value == VoidFilling::exact ? "exact" : "fragments";
+}
 
 struct SamplingOptions {
   /// Radius ratio c = r_{w+1} / r_w between consecutive levels, in (0, 1).
