@@ -119,7 +119,7 @@ int run_build(BuildArgs& args) {
   // build writes the same bytes; timings and memory go to the report alone.
   built.mt.metadata_json = meta.dump();
   // These depend on the threads (the MT does not), so they are not in the file.
-  meta["decimation_tries"] = {{"steps_from_tries", s.steps_from_tries}, {"tries_dropped", s.tries_dropped}};
+  meta["decimation_side_by_side"] = {{"steps", s.steps_side_by_side}, {"deferred", s.steps_deferred}};
   meta["timings"] = {{"lfs", sampling.seconds_lfs},
                      {"sampling", sampling.seconds_sampling},
                      {"grading", sampling.seconds_grading},
@@ -156,9 +156,9 @@ int run_build(BuildArgs& args) {
               s.drain_triangles);
   std::printf("cluster refinement: %zu steps, %zu of %zu refined removals rescued; dense mesh %zu -> %zu triangles\n",
               s.refinements, s.rescued_by_refinement, s.refined_removals, s.dense_triangles, s.dense_triangles_final);
-  if (s.steps_from_tries > 0) {
-    std::printf("decimation: %zu of %zu steps from parallel tries (%zu tries dropped)\n", s.steps_from_tries,
-                s.samples > 0 ? s.samples - 1 : 0, s.tries_dropped);
+  if (s.steps_side_by_side > 0) {
+    std::printf("decimation: %zu of %zu steps side by side (%zu deferred)\n", s.steps_side_by_side,
+                s.samples > 0 ? s.samples - 1 : 0, s.steps_deferred);
   }
   std::printf("time: sampling %.2f s, initial mesh %.2f s, dense mesh %.2f s, decimation %.2f s\n",
               sampling.seconds_lfs + sampling.seconds_sampling + sampling.seconds_grading, s.seconds_initial,

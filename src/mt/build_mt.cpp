@@ -206,44 +206,46 @@ class Clustering {
     return out;
   }
 
-  /// A clustering's removal tried without changing it (see Overlay below).
-  class Overlay;
+  /// A removal run beside others (see "Side-by-side removals" in docs/build-mt.md): its own
+  /// seeds, old cell and undo record, so that removals whose touch sets (below) are disjoint
+  /// can run at the same time, each in one thread with its own queues.
+  struct Removal {
+    std::vector<Seed> seeds;              // noted by star(p, removal, touch)
+    std::vector<std::uint32_t> moved;     // V_p, while p is removed
+    std::vector<std::uint32_t> assigned;  // the proxy of each vertex the growth assigned, in order
+  };
+  class Queues;
 
-  /// star(p, touch) without noting anything in the clustering: the seeds of a removal of p
-  /// go to the overlay.
-  const std::vector<Tri>& star(std::uint32_t p, Overlay& o, std::vector<std::uint32_t>* touch) const {
-    return star_into(p, o.seeds_, touch);
+  /// star(p, touch) noting the seeds of a removal of p in `r`, not in the clustering; `touch`
+  /// (not optional here) is p and the labels next to V_p, sorted: what a removal of p reads
+  /// and changes. Changes nothing.
+  const std::vector<Tri>& star(std::uint32_t p, Removal& r, std::vector<std::uint32_t>& touch) const {
+    return star_into(p, r.seeds, &touch);
   }
 
-  /// remove(p) as it would go, into the overlay; the clustering is not changed. The seeds are
-  /// those star(p, o, ...) noted; the label of every dense vertex is then label(o, v), until
-  /// the overlay's next try.
-  void try_remove(std::uint32_t p, Overlay& o) const {
-    o.reset(members_[p].size());
-    o.proxy_ = p;
-    for (std::uint32_t v : members_[p]) o.insert(v);
-    o.assigned_.clear();
-    OverlayAccess access{*this, o};
-    grow_with(o.seeds_, o.queue_, access);
+  /// remove(p) from the seeds star(p, r, touch) noted, with the undo record in `r`: safe beside
+  /// other such removals (and nothing else) whose touch sets do not meet p's. The old cell is
+  /// r.moved; restore(p, r) undoes it.
+  void remove(std::uint32_t p, Removal& r, Queues& q) {
+    r.moved = std::move(members_[p]);
+    members_[p] = {};
+    for (std::uint32_t v : r.moved) label_[v] = none;
+    r.assigned.clear();
+    DirectAccess access{*this, &r.assigned};
+    grow_with(r.seeds, r.moved.size() >= kBinnedFrom ? q.binned_ : q.heap_, access);
   }
-  [[nodiscard]] std::uint32_t label(const Overlay& o, std::uint32_t v) const {
-    // The overlay holds exactly V_p, the vertices labelled p (the member lists are exact):
-    // any other vertex keeps its label without a look into the table.
-    const std::uint32_t l = label_[v];
-    if (l != o.proxy_) return l;
-    const Overlay::Slot* slot = o.find(v);
-    return slot != nullptr ? slot->label : l;
+  void restore(std::uint32_t p, Removal& r) {
+    for (auto it = r.assigned.rbegin(); it != r.assigned.rend(); ++it) members_[*it].pop_back();
+    r.assigned.clear();
+    for (std::uint32_t v : r.moved) label_[v] = p;
+    members_[p] = std::move(r.moved);
+    r.moved = {};
   }
-
-  /// Makes a try_remove(p) real: the same state as remove(p) (up to the undo record, which only
-  /// restore() right after remove() reads).
-  void apply_removal(std::uint32_t p, const std::vector<std::pair<std::uint32_t, std::uint32_t>>& assigned) {
+  /// Before removals run side by side: the clustering's own noted seeds no longer hold after
+  /// them, and the pending-seed table must not grow while they run.
+  void prepare_side_by_side() {
     seeds_of_ = none;
-    std::vector<std::uint32_t>().swap(members_[p]);
-    for (const auto& [v, q] : assigned) {
-      label_[v] = q;
-      members_[q].push_back(v);
-    }
+    if (best_.size() < label_.size()) best_.resize(label_.size(), {inf, none});
   }
 
   /// Removes proxy p: its vertices go to the neighbouring clusters by region growing.
@@ -430,61 +432,12 @@ class Clustering {
   };
 
  public:
-  /// A clustering's removal tried without changing it (§ "Speculative removals" in
-  /// docs/build-mt.md): the labels the growth gives V_p, over the clustering's, until the
-  /// next try. One per thread. V_p's vertices sit in a small open-addressing table (a few
-  /// dozen to a few thousand entries, so it stays in cache), each with its label and its best
-  /// pending seed.
-  class Overlay {
+  /// The pending seeds of the removals one thread runs side by side: a heap for the small
+  /// cells, binned for the large ones (from kBinnedFrom vertices).
+  class Queues {
     friend class Clustering;
-    struct Slot {
-      std::uint32_t vertex = none;
-      std::uint32_t label = none;
-      std::pair<double, std::uint32_t> best{inf, none};
-    };
-    std::vector<Slot> slots_;
-    std::uint32_t shift_ = 32;
-    std::uint32_t proxy_ = none;  // p of the last try_remove(p): the table holds V_p
-    void reset(std::size_t n) {
-      std::size_t size = 16;
-      shift_ = 28;
-      while (size < 2 * n) {
-        size *= 2;
-        --shift_;
-      }
-      slots_.assign(size, Slot{});
-    }
-    [[nodiscard]] std::size_t home(std::uint32_t v) const {
-      return static_cast<std::size_t>((v * 0x9E3779B1U) >> shift_);
-    }
-    // The slot of v, or nullptr when v is not in the table.
-    [[nodiscard]] const Slot* find(std::uint32_t v) const {
-      const std::size_t mask = slots_.size() - 1;
-      for (std::size_t i = home(v);; i = (i + 1) & mask) {
-        if (slots_[i].vertex == v) return &slots_[i];
-        if (slots_[i].vertex == none) return nullptr;
-      }
-    }
-    // The slot of v, which is in the table.
-    Slot& find_present(std::uint32_t v) {
-      const std::size_t mask = slots_.size() - 1;
-      std::size_t i = home(v);
-      while (slots_[i].vertex != v) i = (i + 1) & mask;
-      return slots_[i];
-    }
-    void insert(std::uint32_t v) {
-      const std::size_t mask = slots_.size() - 1;
-      std::size_t i = home(v);
-      while (slots_[i].vertex != none) i = (i + 1) & mask;
-      slots_[i].vertex = v;
-    }
-    std::vector<Seed> seeds_;
-    SeedQueue queue_{/*binned=*/false};
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> assigned_;  // (vertex, proxy), in growth order
-
-   public:
-    /// The (vertex, proxy) assignments of the last try_remove(), in growth order.
-    std::vector<std::pair<std::uint32_t, std::uint32_t>>& assigned() { return assigned_; }
+    SeedQueue heap_{/*binned=*/false};
+    SeedQueue binned_{/*binned=*/true};
   };
 
  private:
@@ -531,14 +484,14 @@ class Clustering {
   // `record`: append each assigned vertex to its member list and to assigned_ (for restore).
   void grow(const std::vector<Seed>& seeds, SeedQueue& queue, bool record) {
     if (best_.size() < label_.size()) best_.resize(label_.size(), {inf, none});
-    DirectAccess access{*this, record};
+    DirectAccess access{*this, record ? &assigned_ : nullptr};
     grow_with(seeds, queue, access);
   }
 
-  // The labels and pending seeds a growth reads and writes: the clustering's own ...
+  // The labels and pending seeds a growth reads and writes.
   struct DirectAccess {
     Clustering& c;
-    bool record;
+    std::vector<std::uint32_t>* assigned;  // record into it and into the member lists, if set
     std::pair<double, std::uint32_t>& best(std::uint32_t v) const { return c.best_[v]; }
     /// The pending seed of v when v has no label yet, else nullptr.
     std::pair<double, std::uint32_t>* pending(std::uint32_t v) const {
@@ -550,38 +503,16 @@ class Clustering {
       if (c.label_[v] != none) return false;
       c.label_[v] = p;
       c.best_[v] = {inf, none};  // reset for the next growth that frees this vertex
-      if (record) {
+      if (assigned != nullptr) {
         c.members_[p].push_back(v);
-        c.assigned_.push_back(p);
+        assigned->push_back(p);
       }
-      return true;
-    }
-  };
-  // ... or an overlay's, over the clustering's labels (V_p's vertices all have a slot).
-  struct OverlayAccess {
-    const Clustering& c;
-    Overlay& o;
-    std::pair<double, std::uint32_t>& best(std::uint32_t v) const { return o.find_present(v).best; }
-    /// As DirectAccess::pending, with one look into the table (only V_p's vertices, labelled
-    /// p in the clustering, can be without a label).
-    std::pair<double, std::uint32_t>* pending(std::uint32_t v) const {
-      if (c.label_[v] != o.proxy_) return nullptr;
-      Overlay::Slot& slot = o.find_present(v);
-      return slot.label == none ? &slot.best : nullptr;
-    }
-    void prefetch(std::uint32_t v) const { __builtin_prefetch(&c.label_[v]); }
-    /// As DirectAccess::claim (the seeds are of V_p's vertices only: one look into the table).
-    bool claim(std::uint32_t v, std::uint32_t p) const {
-      Overlay::Slot& slot = o.find_present(v);
-      if (slot.label != none) return false;
-      slot.label = p;
-      o.assigned_.emplace_back(v, p);
       return true;
     }
   };
 
   template <class Access>
-  void grow_with(const std::vector<Seed>& seeds, SeedQueue& queue, Access& access) const {
+  void grow_with(const std::vector<Seed>& seeds, SeedQueue& queue, Access& access) {
     // b: the pending seed of s.vertex.
     const auto offer_to = [&](std::pair<double, std::uint32_t>& b, const Seed& s) {
       // (b.first, b.second) <= (s.d, s.proxy): the pending seed pops first.
@@ -608,6 +539,7 @@ class Clustering {
   }
 
   static constexpr double inf = std::numeric_limits<double>::infinity();
+  static constexpr std::size_t kBinnedFrom = 256;  // cells from this size grow with the binned queue
   TriangleMesh dense_;
   std::vector<RingSpan> ring_span_;
   std::vector<std::uint32_t> ring_;
@@ -982,8 +914,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   enum class Verdict { accepted, not_disk, topology, shape };
   // The new triangles T_j = Cl(D_{w-1} - D_w) around the old cell `moved` of p_w, and the
   // checks a removal must pass once cond_1 holds.
-  // `label_of`: the dense vertices' proxies after the removal (the clustering's, or an
-  // overlay's over them).
+  // `label_of`: the dense vertices' proxies after the removal.
   const auto judge = [&](std::uint32_t w, const std::vector<Tri>& star_c,
                          const std::vector<std::pair<std::uint32_t, std::uint32_t>>& hole,
                          const std::vector<std::uint32_t>& moved, std::vector<Tri>& added, const auto& label_of) {
@@ -1121,89 +1052,112 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     return options.enforce_shape_bound && clusters.members(w).size() >= kDecideHoleFirst &&
            !hole_triangulable(hole);
   };
-  const auto step = [&](std::uint32_t w, std::vector<std::uint32_t>& touch) {
-    // St(p_w, D_w), read before the clusters change.
-    const std::vector<Tri>& star_d = clusters.star(w, &touch);
-    const std::vector<Tri> star_c = star_in_c(w);
-
-    if (star_d != star_c || star_c.empty()) {
-      keep(w, &BuildStats::kept_mismatch);
-      // The paper's D moves on without p_w (§6.4.3); by default p_w stays in D as in C.
-      if (!options.conflicts_stay_in_clustering) (void)clusters.remove(w);
-      return !options.conflicts_stay_in_clustering;
+  // `tried`: the verdict this very step gave from this state, run beside others (see the
+  // windows below) and undone, one that cluster refinement may undo: the step then goes
+  // straight to the refinement (`touch` is not filled).
+  const auto step = [&](std::uint32_t w, std::vector<std::uint32_t>& touch, const Verdict* tried = nullptr) {
+    std::vector<Tri> star_c;
+    if (tried == nullptr) {
+      // St(p_w, D_w), read before the clusters change.
+      const std::vector<Tri>& star_d = clusters.star(w, &touch);
+      star_c = star_in_c(w);
+      if (star_d != star_c || star_c.empty()) {
+        keep(w, &BuildStats::kept_mismatch);
+        // The paper's D moves on without p_w (§6.4.3); by default p_w stays in D as in C.
+        if (!options.conflicts_stay_in_clustering) (void)clusters.remove(w);
+        return !options.conflicts_stay_in_clustering;
+      }
+    } else {
+      star_c = star_in_c(w);
     }
     const auto hole = boundary_edges(star_c);
     // (Where p_w leaves D on a refusal, the paper's variant, the regrowth is the step's
     // outcome and runs.)
-    if (options.conflicts_stay_in_clustering && hopeless_before_regrowth(w, hole)) {
+    if (tried == nullptr && options.conflicts_stay_in_clustering && hopeless_before_regrowth(w, hole)) {
       count_kept(w, Verdict::shape);
       return false;
     }
     // D_{w-1}, then cluster refinement (§6.4.1) while the new triangles fail a check: reset
     // V_w to p_w, refine M_w by sqrt3, regrow, up to n_r times.
-    std::vector<std::uint32_t> moved = clusters.remove(w);
-    Verdict verdict = judge(w, star_c, hole, moved, added, clustering_label);
+    std::vector<std::uint32_t> moved;  // V_w while it is removed, else empty
+    bool removed = false;
+    Verdict verdict = Verdict::accepted;
+    std::size_t cluster_size = clusters.members(w).size();
+    if (tried == nullptr) {
+      moved = clusters.remove(w);
+      removed = true;
+      verdict = judge(w, star_c, hole, moved, added, clustering_label);
+    } else {
+      verdict = *tried;
+    }
     bool refined = false;
-    for (int round = 0; round < options.refinement_levels && refinable(verdict, moved.size(), hole);
+    for (int round = 0; round < options.refinement_levels && refinable(verdict, cluster_size, hole);
          ++round) {
-      clusters.restore(w, moved);
+      if (removed) clusters.restore(w, moved);
       stats.refined_faces += clusters.refine(w);
       ++stats.refinements;
       if (round == 0) ++stats.refined_removals;
       refined = true;
       moved = clusters.remove(w);
+      removed = true;
+      cluster_size = moved.size();
       verdict = judge(w, star_c, hole, moved, added, clustering_label);
       if (verdict == Verdict::accepted) ++stats.rescued_by_refinement;
     }
     if (verdict != Verdict::accepted) {
       count_kept(w, verdict);
-      if (options.conflicts_stay_in_clustering) clusters.restore(w, moved);
+      if (options.conflicts_stay_in_clustering && removed) clusters.restore(w, moved);
       return refined || !options.conflicts_stay_in_clustering;
     }
     commit(w, added);
     return true;
   };
 
-  // Speculative removals (docs/build-mt.md): a window of the next steps is tried in parallel
-  // against the state before the window, without changing it; then, in order, a try whose
-  // proxies no earlier step of the window has changed is exactly what the step would do and
-  // is applied, and any other step (or one that needs cluster refinement) runs as above.
-  // The result is that of the steps one by one, whatever the threads.
-  struct Trial {
-    enum class Kind : std::uint8_t { mismatch, refused, accepted, one_by_one } kind = Kind::one_by_one;
+  // Side-by-side removals (docs/build-mt.md): the stars and touch sets of a window of the next
+  // steps are read in parallel; every step whose touch set meets no earlier one's in the
+  // window then runs in parallel on the clustering itself (a step reads and changes only the
+  // proxies of its touch set); last, in order, their outcomes go into C and the MT, a refusal
+  // that cluster refinement may undo goes on to the refinement (which changes M_d), and the
+  // other steps run as above, one by one. The result is that of the steps one by one,
+  // whatever the threads.
+  struct Planned {
+    enum class Kind : std::uint8_t { mismatch, refused, accepted, refine, deferred } kind = Kind::refused;
     Verdict verdict = Verdict::accepted;
     std::vector<std::uint32_t> touch;
+    std::vector<Tri> star_c;
     std::vector<Tri> added;
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> assigned;
+    Clustering::Removal removal;
   };
-  const auto try_step = [&](std::uint32_t w, Clustering::Overlay& overlay, Trial& trial) {
-    const std::vector<Tri>& star_d = clusters.star(w, overlay, &trial.touch);
-    const std::vector<Tri> star_c = star_in_c(w);
-    if (star_d != star_c || star_c.empty()) {
-      trial.kind = Trial::Kind::mismatch;
+  // Read only.
+  const auto plan_step = [&](std::uint32_t w, Planned& plan) {
+    const std::vector<Tri>& star_d = clusters.star(w, plan.removal, plan.touch);
+    plan.star_c = star_in_c(w);
+    const bool mismatch = star_d != plan.star_c || plan.star_c.empty();
+    plan.kind = mismatch ? Planned::Kind::mismatch : Planned::Kind::refused;
+  };
+  // On the clustering, beside the other steps of its run (whose touch sets are disjoint
+  // from this one's); C and the MT are only read.
+  const auto run_planned = [&](std::uint32_t w, Planned& plan, Clustering::Queues& queues) {
+    if (plan.kind == Planned::Kind::mismatch || plan.kind == Planned::Kind::deferred) return;
+    const auto hole = boundary_edges(plan.star_c);
+    if (hopeless_before_regrowth(w, hole)) {  // as in step() (the runs go only where p_w stays)
+      plan.verdict = Verdict::shape;
       return;
     }
-    const auto hole = boundary_edges(star_c);
-    if (hopeless_before_regrowth(w, hole)) {  // as in step() (the tries run only where p_w stays)
-      trial.kind = Trial::Kind::refused;
-      trial.verdict = Verdict::shape;
+    clusters.remove(w, plan.removal, queues);
+    plan.verdict = judge(w, plan.star_c, hole, plan.removal.moved, plan.added, clustering_label);
+    if (plan.verdict == Verdict::accepted) {
+      plan.kind = Planned::Kind::accepted;
       return;
     }
-    clusters.try_remove(w, overlay);
-    trial.verdict = judge(w, star_c, hole, clusters.members(w), trial.added,
-                          [&](std::uint32_t v) { return clusters.label(overlay, v); });
-    if (trial.verdict == Verdict::accepted) {
-      trial.kind = Trial::Kind::accepted;
-      std::swap(trial.assigned, overlay.assigned());
-    } else {
-      const bool refine = refinable(trial.verdict, clusters.members(w).size(), hole);
-      trial.kind = refine ? Trial::Kind::one_by_one : Trial::Kind::refused;
-    }
+    if (refinable(plan.verdict, plan.removal.moved.size(), hole)) plan.kind = Planned::Kind::refine;
+    clusters.restore(w, plan.removal);
   };
-  const bool speculate = options.conflicts_stay_in_clustering && tbb::this_task_arena::max_concurrency() > 1;
-  tbb::enumerable_thread_specific<Clustering::Overlay> overlays;
-  std::vector<Trial> trials;
-  std::vector<std::uint32_t> changed_in(n, 0);  // changed_in[p] == window: p changed in this window
+  const bool side_by_side =
+      options.conflicts_stay_in_clustering && tbb::this_task_arena::max_concurrency() > 1;
+  tbb::enumerable_thread_specific<Clustering::Queues> queues;
+  std::vector<Planned> plans;
+  std::vector<std::uint32_t> seen_in(n, 0);  // seen_in[p] == window: p is in a touch set of the window
   std::uint32_t window_id = 0;
   std::vector<std::uint32_t> touch;
   // The refused vertices whose star in C changed since they were last tried are tried again
@@ -1242,10 +1196,8 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   for (std::uint32_t w = n - 1; w >= 1;) {
     if (retry && w + 1 < n && samples[w].level != samples[w + 1].level) retry_held();
     // About 64 steps at a time where the current mesh has many vertices, fewer where few are
-    // left (tries that meet an earlier step's proxies are wasted), two from 512 down to 64
-    // (about 1 % of them dropped on bunny00), one by one at the end.
-    std::uint32_t k =
-        !speculate ? 1 : std::min(w, w >= 512 ? std::min<std::uint32_t>(w / 256, 64) : (w >= 64 ? 2U : 1U));
+    // left (runs meet an earlier step's proxies sooner), two from w = 512 on.
+    std::uint32_t k = !side_by_side ? 1 : std::min(w, w >= 512 ? std::min<std::uint32_t>(w / 256, 64) : 2U);
     // (A window stays within its level, so that the retries come between the levels.)
     if (retry) k = std::min(k, w - level_first[samples[w].level] + 1);
     if (k == 1) {
@@ -1254,35 +1206,54 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
       --w;
       continue;
     }
-    if (trials.size() < k) trials.resize(k);
-    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, k, 1), [&](const tbb::blocked_range<std::uint32_t>& r) {
-      Clustering::Overlay& overlay = overlays.local();
-      for (std::uint32_t i = r.begin(); i < r.end(); ++i) try_step(w - i, overlay, trials[i]);
-    });
+    if (plans.size() < k) plans.resize(k);
+    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, k, 1),
+                      [&](const tbb::blocked_range<std::uint32_t>& r) {
+                        for (std::uint32_t i = r.begin(); i < r.end(); ++i) plan_step(w - i, plans[i]);
+                      });
+    // A step whose touch set meets an earlier one's in the window is deferred: it runs in
+    // order, after the earlier steps, and may read and change what they changed, i.e. the
+    // proxies of the touch sets it meets, transitively. All those are marked, so a later step
+    // whose touch set meets no mark reads nothing a deferred step changes, and the reverse.
     ++window_id;
-    const auto mark = [&](const std::vector<std::uint32_t>& proxies) {
-      for (std::uint32_t p : proxies) changed_in[p] = window_id;
-    };
+    for (std::uint32_t i = 0; i < k; ++i) {
+      const std::vector<std::uint32_t>& t = plans[i].touch;
+      if (std::any_of(t.begin(), t.end(), [&](std::uint32_t p) { return seen_in[p] == window_id; })) {
+        plans[i].kind = Planned::Kind::deferred;
+      }
+      for (std::uint32_t p : t) seen_in[p] = window_id;
+    }
+    clusters.prepare_side_by_side();
+    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, k, 1),
+                      [&](const tbb::blocked_range<std::uint32_t>& r) {
+                        Clustering::Queues& local = queues.local();
+                        for (std::uint32_t i = r.begin(); i < r.end(); ++i)
+                          run_planned(w - i, plans[i], local);
+                      });
     for (std::uint32_t i = 0; i < k; ++i, --w) {
       if ((n - 1 - w) % 256 == 0) report_progress(options.progress, "decimation", static_cast<double>(n - 1 - w) / n);
-      Trial& trial = trials[i];
-      const bool valid = trial.kind != Trial::Kind::one_by_one &&
-                         std::none_of(trial.touch.begin(), trial.touch.end(),
-                                      [&](std::uint32_t p) { return changed_in[p] == window_id; });
-      if (!valid) {
-        if (trial.kind != Trial::Kind::one_by_one) ++stats.tries_dropped;
-        if (step(w, touch)) mark(touch);
+      Planned& plan = plans[i];
+      if (plan.kind == Planned::Kind::deferred) {
+        ++stats.steps_deferred;
+        (void)step(w, touch);
         continue;
       }
-      ++stats.steps_from_tries;
-      if (trial.kind == Trial::Kind::mismatch) {
-        keep(w, &BuildStats::kept_mismatch);
-      } else if (trial.kind == Trial::Kind::refused) {
-        count_kept(w, trial.verdict);
-      } else {
-        clusters.apply_removal(w, trial.assigned);
-        commit(w, trial.added);
-        mark(trial.touch);
+      ++stats.steps_side_by_side;
+      switch (plan.kind) {
+        case Planned::Kind::mismatch:
+          keep(w, &BuildStats::kept_mismatch);
+          break;
+        case Planned::Kind::refused:
+          count_kept(w, plan.verdict);
+          break;
+        case Planned::Kind::refine:
+          (void)step(w, touch, &plan.verdict);
+          break;
+        case Planned::Kind::accepted:
+          commit(w, plan.added);
+          break;
+        case Planned::Kind::deferred:
+          break;
       }
     }
   }

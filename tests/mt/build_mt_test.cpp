@@ -171,11 +171,11 @@ TEST(BuildMt, Deterministic) {
                c.mt.samples.front().position == a.mt.samples.front().position);
 }
 
-// The decimation tries windows of steps in parallel and applies a try only where no earlier
-// step of the window changed what it read (docs/build-mt.md, "Speculative removals"): the MT
-// must be the one of the steps taken one by one, whatever the number of threads.
+// The decimation runs the steps of a window side by side where their touch sets are disjoint
+// and defers the others (docs/build-mt.md, "Side-by-side removals"): the MT must be the one
+// of the steps taken one by one, whatever the number of threads.
 TEST(BuildMt, ParallelTriesGiveTheSequentialMt) {
-  // Some 5,000 samples: windows of up to 19 steps, cluster refinements and dropped tries.
+  // Some 5,000 samples: windows of up to 19 steps, cluster refinements and deferred steps.
   const TriangleMesh mesh = TriangleMesh::from_soup(double_torus());
   SamplingOptions opt;
   opt.finest_radius = 0.08;
@@ -186,11 +186,11 @@ TEST(BuildMt, ParallelTriesGiveTheSequentialMt) {
     return arena.execute([&] { return build_mt(mesh, sampling); });
   };
   const BuildResult one = build_in(1);
-  EXPECT_EQ(one.stats.steps_from_tries, 0u);
+  EXPECT_EQ(one.stats.steps_side_by_side, 0u);
   for (const int threads : {2, 4}) {
     const BuildResult many = build_in(threads);
-    EXPECT_GT(many.stats.steps_from_tries, sampling.samples.size() / 2) << threads << " threads";
-    EXPECT_GT(many.stats.tries_dropped, 0u) << threads << " threads";
+    EXPECT_GT(many.stats.steps_side_by_side, sampling.samples.size() / 2) << threads << " threads";
+    EXPECT_GT(many.stats.steps_deferred, 0u) << threads << " threads";
     EXPECT_GT(many.stats.refinements, 0u);
     EXPECT_EQ(many.stats.removed, one.stats.removed);
     EXPECT_EQ(many.stats.refinements, one.stats.refinements);
@@ -438,11 +438,11 @@ TEST(BuildMtRetry, RefusedVerticesTriedAgainAfterEachLevel) {
     out_of_order = out_of_order || b.mt.nodes[j].sample > b.mt.nodes[j - 1].sample;
   }
   EXPECT_TRUE(out_of_order);
-  // The retries run between the windows of parallel tries: the MT is the one of the steps
+  // The retries run between the windows of side-by-side steps: the MT is the one of the steps
   // taken one by one.
   tbb::task_arena one_thread(1);
   const BuildResult sequential = one_thread.execute([&] { return build_mt(s.mesh, sampling); });
-  EXPECT_EQ(sequential.stats.steps_from_tries, 0u);
+  EXPECT_EQ(sequential.stats.steps_side_by_side, 0u);
   EXPECT_EQ(sequential.stats.removed_on_retry, b.stats.removed_on_retry);
   EXPECT_TRUE(same_mt(sequential.mt, b.mt));
 }

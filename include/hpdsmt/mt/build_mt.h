@@ -88,11 +88,11 @@ struct BuildStats {
   bool initial_from_clustering = false;  ///< T_0 = D_h of the clustering (else the RDT)
   std::size_t root_triangles = 0;
   std::size_t drain_triangles = 0;
-  /// Steps of Algorithm 1 taken from a parallel try (docs/build-mt.md, "Speculative
-  /// removals"), and tries dropped because an earlier step of their window changed what they
-  /// read (those steps ran one by one). They depend on the threads, the MT does not.
-  std::size_t steps_from_tries = 0;
-  std::size_t tries_dropped = 0;
+  /// Steps of Algorithm 1 run side by side (docs/build-mt.md, "Side-by-side removals"), and
+  /// steps of their windows deferred (run one by one after the earlier steps) because their
+  /// touch sets met an earlier one's. They depend on the threads, the MT does not.
+  std::size_t steps_side_by_side = 0;
+  std::size_t steps_deferred = 0;
   double seconds_initial = 0.0;
   double seconds_dense = 0.0;
   double seconds_decimation = 0.0;
