@@ -403,6 +403,12 @@ class Clustering {
     }
     /// The vertex of the seed the next pop returns when it is already in the heap, else none.
     [[nodiscard]] std::uint32_t next_vertex() const { return heap_.empty() ? none : heap_.front().vertex; }
+    /// A guess at the vertex of the pop after the next: the smaller child of the heap's root
+    /// (a seed pushed meanwhile may come first).
+    [[nodiscard]] std::uint32_t after_next_vertex() const {
+      if (heap_.size() < 3) return heap_.size() == 2 ? heap_[1].vertex : none;
+      return heap_[1] > heap_[2] ? heap_[2].vertex : heap_[1].vertex;
+    }
     Seed pop() {
       if (heap_.empty()) {  // the next non-empty bin becomes the heap
         std::size_t i = lowest_ + 1 > base_ ? lowest_ + 1 - base_ : 0;
@@ -525,10 +531,16 @@ class Clustering {
     while (!queue.empty()) {
       const Seed s = queue.pop();
       if (!access.claim(s.vertex, s.proxy)) continue;
-      if (const std::uint32_t next = queue.next_vertex(); next != none) {  // hide the next pop's misses
+      // Hide the misses of the next pops, two deep: the ring of the next vertex (its span was
+      // asked for one pop earlier, as the guess at the pop after the next) and the span of the
+      // one after (the initial growth of bunny00: 0.30 -> 0.21 s).
+      if (const std::uint32_t next = queue.next_vertex(); next != none) {
         access.prefetch(next);
-        __builtin_prefetch(&ring_span_[next]);
+        __builtin_prefetch(ring_.data() + ring_span_[next].begin);
         __builtin_prefetch(&position[next]);
+      }
+      if (const std::uint32_t after = queue.after_next_vertex(); after != none) {
+        __builtin_prefetch(&ring_span_[after]);
       }
       const Vec3& proxy = proxy_position_[s.proxy];
       for (std::uint32_t u : ring(s.vertex)) {
