@@ -162,7 +162,7 @@ class Clustering {
     label_.reserve(room);
     label_.assign(dense_.n_vertices(), none);
     best_.reserve(room);
-    best_.assign(dense_.n_vertices(), {inf, none});
+    best_.assign(dense_.n_vertices(), none);
     ring_span_.reserve(room);
     build_rings();
     std::vector<Seed> seeds;
@@ -245,7 +245,7 @@ class Clustering {
   /// them, and the pending-seed table must not grow while they run.
   void prepare_side_by_side() {
     seeds_of_ = none;
-    if (best_.size() < label_.size()) best_.resize(label_.size(), {inf, none});
+    if (best_.size() < label_.size()) best_.resize(label_.size(), none);
   }
 
   /// Removes proxy p: its vertices go to the neighbouring clusters by region growing.
@@ -489,7 +489,7 @@ class Clustering {
   // order of the seeds (the heap orders them totally).
   // `record`: append each assigned vertex to its member list and to assigned_ (for restore).
   void grow(const std::vector<Seed>& seeds, SeedQueue& queue, bool record) {
-    if (best_.size() < label_.size()) best_.resize(label_.size(), {inf, none});
+    if (best_.size() < label_.size()) best_.resize(label_.size(), none);
     DirectAccess access{*this, record ? &assigned_ : nullptr};
     grow_with(seeds, queue, access);
   }
@@ -498,9 +498,9 @@ class Clustering {
   struct DirectAccess {
     Clustering& c;
     std::vector<std::uint32_t>* assigned;  // record into it and into the member lists, if set
-    std::pair<double, std::uint32_t>& best(std::uint32_t v) const { return c.best_[v]; }
+    std::uint32_t& best(std::uint32_t v) const { return c.best_[v]; }
     /// The pending seed of v when v has no label yet, else nullptr.
-    std::pair<double, std::uint32_t>* pending(std::uint32_t v) const {
+    std::uint32_t* pending(std::uint32_t v) const {
       return c.label_[v] == none ? &c.best_[v] : nullptr;
     }
     void prefetch(std::uint32_t v) const { __builtin_prefetch(&c.label_[v]); }
@@ -508,7 +508,7 @@ class Clustering {
     bool claim(std::uint32_t v, std::uint32_t p) const {
       if (c.label_[v] != none) return false;
       c.label_[v] = p;
-      c.best_[v] = {inf, none};  // reset for the next growth that frees this vertex
+      c.best_[v] = none;  // reset for the next growth that frees this vertex
       if (assigned != nullptr) {
         c.members_[p].push_back(v);
         assigned->push_back(p);
@@ -519,15 +519,19 @@ class Clustering {
 
   template <class Access>
   void grow_with(const std::vector<Seed>& seeds, SeedQueue& queue, Access& access) {
-    // b: the pending seed of s.vertex.
-    const auto offer_to = [&](std::pair<double, std::uint32_t>& b, const Seed& s) {
-      // (b.first, b.second) <= (s.d, s.proxy): the pending seed pops first.
-      if (b.first < s.d || (b.first == s.d && b.second <= s.proxy)) return;
-      b = {s.d, s.proxy};
+    const std::vector<Vec3>& position = dense_.positions();
+    // b: the proxy of the pending seed of s.vertex (none: no seed yet). Its distance is
+    // computed again, exactly as the seed's was (a 4-byte table, not 16 bytes that miss).
+    const auto offer_to = [&](std::uint32_t& b, const Seed& s) {
+      if (b != none) {
+        // (d, b) <= (s.d, s.proxy): the pending seed pops first.
+        const double d = squared_distance(proxy_position_[b], position[s.vertex]);
+        if (d < s.d || (d == s.d && b <= s.proxy)) return;
+      }
+      b = s.proxy;
       queue.push(s);
     };
     for (const Seed& s : seeds) offer_to(access.best(s.vertex), s);
-    const std::vector<Vec3>& position = dense_.positions();
     while (!queue.empty()) {
       const Seed s = queue.pop();
       if (!access.claim(s.vertex, s.proxy)) continue;
@@ -564,7 +568,9 @@ class Clustering {
   std::vector<Seed> seeds_;            // the seeds of remove(), reused
   std::uint32_t seeds_of_ = none;      // the proxy whose removal seeds_ holds (noted by star())
   SeedQueue queue_{/*binned=*/true};   // reused by the growths of remove()
-  std::vector<std::pair<double, std::uint32_t>> best_;  // best pending seed per unlabelled vertex
+  // The proxy of the best pending seed of each unlabelled vertex during a growth (none
+  // otherwise); the seed's distance is that of the vertex to the proxy.
+  std::vector<std::uint32_t> best_;
 };
 
 // Delaunay triangles read from the dense faces around the given vertices (Fig. 7): a face
