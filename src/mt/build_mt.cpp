@@ -1004,6 +1004,11 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   // it read and changed, is filled).
   const auto clustering_label = [&](std::uint32_t v) { return clusters.label(v); };
   std::vector<Tri> added;
+  std::vector<std::uint32_t> star_ids;  // commit's scratch
+  // Room for the nodes and for the triangles the removals add (k - 2 for a star of k, about
+  // 1.6 per root triangle on the data meshes): no reallocation in the middle of the decimation.
+  mt.nodes.reserve(std::size_t{n} + 1);
+  mt.triangles.reserve(3 * mt.triangles.size());
   const auto commit = [&](std::uint32_t w, const std::vector<Tri>& new_triangles) {
     const auto node = static_cast<std::uint32_t>(mt.nodes.size());
     const Sample& s = samples[w];
@@ -1011,7 +1016,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     // graded prefix is at most P_{w} = {p_0..p_{w-1}} and its Hausdorff bound is that
     // prefix's covering radius, the beta recorded with p_{w-1}.
     mt.nodes.push_back({w, s.level, s.alpha, s.beta, samples[w - 1].beta});
-    std::vector<std::uint32_t> star_ids;
+    star_ids.clear();
     for (const Combination::Entry& e : current.incident(w)) star_ids.push_back(e.id);
     for (std::uint32_t id : star_ids) current.remove(mt, id, node);
     for (const Tri& t : new_triangles) current.add(mt, t, node);
