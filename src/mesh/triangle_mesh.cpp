@@ -237,21 +237,28 @@ void TriangleMesh::permute_vertices(const std::vector<std::uint32_t>& new_index)
     throw InvalidArgument("permute_vertices: " + std::to_string(new_index.size()) + " indices for " +
                           std::to_string(n) + " vertices");
   }
-  // The new arrays keep the old ones' capacity: a reserve() made before (room for later
-  // additions, address space only until written) survives the permutation.
-  std::vector<Vec3> points;
-  points.reserve(points_.capacity());
-  points.resize(n);
-  std::vector<Halfedge> vertex_halfedge;
-  vertex_halfedge.reserve(vertex_halfedge_.capacity());
-  vertex_halfedge.resize(n);
   std::vector<bool> taken(n, false);
   for (std::uint32_t v = 0; v < n; ++v) {
     const std::uint32_t w = new_index[v];
     if (w >= n || taken[w]) throw InvalidArgument("permute_vertices: not a permutation (index " + std::to_string(w) + ")");
     taken[w] = true;
-    points[w] = points_[v];
-    vertex_halfedge[w] = vertex_halfedge_[v];
+  }
+  // In place, cycle by cycle: no second copy of the arrays (fresh memory, whose first touch
+  // is what costs on a virtual machine), and a reserve() made before (room for later
+  // additions) is kept.
+  std::vector<bool> placed(n, false);
+  for (std::uint32_t start = 0; start < n; ++start) {
+    if (placed[start]) continue;
+    Vec3 point = points_[start];  // the element that goes to new_index[at]
+    Halfedge out = vertex_halfedge_[start];
+    std::uint32_t at = start;
+    do {
+      placed[at] = true;
+      const std::uint32_t to = new_index[at];
+      std::swap(point, points_[to]);
+      std::swap(out, vertex_halfedge_[to]);
+      at = to;
+    } while (at != start);
   }
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, to_vertex_.size(), 65536),
                     [&](const tbb::blocked_range<std::size_t>& r) {
@@ -260,8 +267,6 @@ void TriangleMesh::permute_vertices(const std::vector<std::uint32_t>& new_index)
                         if (v.is_valid()) v = Vertex(new_index[v.idx]);
                       }
                     });
-  points_ = std::move(points);
-  vertex_halfedge_ = std::move(vertex_halfedge);
 }
 
 Vertex TriangleMesh::add_vertex(const Vec3& p) {

@@ -323,25 +323,22 @@ class Clustering {
   /// Returns the number of faces refined.
   std::size_t refine(std::uint32_t p) {
     seeds_of_ = none;
-    if (face_mark_.size() < dense_.n_faces()) face_mark_.resize(dense_.n_faces(), 0);
-    if (vertex_mark_.size() < dense_.n_vertices()) vertex_mark_.resize(dense_.n_vertices(), 0);
-    ++stamp_;
+    // The patch and its vertices, each once (sorted: a patch has a few dozen faces; no
+    // per-face or per-vertex marks over the whole mesh).
     std::vector<Face> patch;
-    std::vector<std::uint32_t> changed;  // the vertices of the patch: their rings change
     for (std::uint32_t v : members(p)) {
       dense_.for_each_outgoing(Vertex(v), [&](Halfedge h) {
-        const Face f = dense_.face(h);
-        if (!f.is_valid() || face_mark_[f.idx] == stamp_) return;
-        face_mark_[f.idx] = stamp_;
-        patch.push_back(f);
-        for (Vertex x : dense_.vertices(f)) {
-          if (vertex_mark_[x.idx] == stamp_) continue;
-          vertex_mark_[x.idx] = stamp_;
-          changed.push_back(x.idx);
-        }
+        if (const Face f = dense_.face(h); f.is_valid()) patch.push_back(f);
       });
     }
     std::sort(patch.begin(), patch.end());
+    patch.erase(std::unique(patch.begin(), patch.end()), patch.end());
+    std::vector<std::uint32_t> changed;  // the vertices of the patch: their rings change
+    for (const Face f : patch) {
+      for (const Vertex x : dense_.vertices(f)) changed.push_back(x.idx);
+    }
+    std::sort(changed.begin(), changed.end());
+    changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
     const Sqrt3Result step = sqrt3_refine(dense_, patch, /*record_parents=*/false);
     label_.resize(dense_.n_vertices(), p);
     ring_span_.resize(dense_.n_vertices());
@@ -563,8 +560,6 @@ class Clustering {
   std::vector<std::uint32_t> label_;
   std::vector<std::vector<std::uint32_t>> members_;
   std::vector<std::uint32_t> assigned_;  // the proxy of each vertex the last growth assigned, in order
-  std::vector<std::uint32_t> face_mark_, vertex_mark_;
-  std::uint32_t stamp_ = 0;
   std::vector<Seed> seeds_;            // the seeds of remove(), reused
   std::uint32_t seeds_of_ = none;      // the proxy whose removal seeds_ holds (noted by star())
   SeedQueue queue_{/*binned=*/true};   // reused by the growths of remove()
