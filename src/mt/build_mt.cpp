@@ -919,6 +919,9 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   }
   for (const Tri& t : initial) current.add(mt, t, 0);
   stats.root_triangles = mt.triangles.size();
+  // Neither is read again: their memory goes to what the decimation allocates.
+  rdt = RestrictedDelaunayResult{};
+  std::vector<Tri>().swap(initial);
 
   const auto shape_ok = [&](const std::vector<Tri>& tris) {
     return std::all_of(tris.begin(), tris.end(),
