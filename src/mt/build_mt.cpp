@@ -46,32 +46,57 @@ Tri canonical(Tri t) {
   return t;
 }
 
-// The current combination C: each alive triangle (canonical) listed at its three vertices
-// with its MT index. Stars are short, so a lookup scans the list of the triangle's first
-// (smallest) vertex, which holds the vertices too: no hash map, no indirection.
+// The current combination C: each alive triangle (canonical) listed at its three vertices.
+// Stars are short, so a lookup scans the list of the triangle's first (smallest) vertex,
+// which holds the vertices too: no hash map, no indirection. An entry names its triangle by
+// the step that made it and its place among that step's new triangles, so that a removal
+// can change C before its node and MT indices exist (side by side with others, see
+// build_mt); the MT index follows once the step has its node.
 class Combination {
  public:
   struct Entry {
-    std::uint32_t id;
+    std::uint32_t creator;  // p_w's index, or root
+    std::uint32_t k;        // the place among its creator's new triangles
     Tri t;
   };
+  static constexpr std::uint32_t root = none;  // the creator of T_0's triangles
 
-  explicit Combination(std::size_t n_samples) : incident_(n_samples) {}
+  explicit Combination(std::size_t n_samples) : incident_(n_samples), first_id_(n_samples, none) {}
 
-  std::uint32_t add(MultiTriangulation& mt, const Tri& t, std::uint32_t creator) {
-    const auto id = static_cast<std::uint32_t>(mt.triangles.size());
-    mt.triangles.push_back({t, creator, none});
-    for (std::uint32_t v : t) incident_[v].push_back({id, t});
-    return id;
+  void add_root(MultiTriangulation& mt, const Tri& t) {
+    const auto k = static_cast<std::uint32_t>(mt.triangles.size());
+    mt.triangles.push_back({t, 0, none});
+    for (std::uint32_t v : t) incident_[v].push_back({root, k, t});
   }
 
-  void remove(MultiTriangulation& mt, std::uint32_t id, std::uint32_t destroyer) {
-    MtTriangle& tri = mt.triangles[id];
-    tri.destroyer = destroyer;
-    for (std::uint32_t v : tri.vertices) {
-      auto& list = incident_[v];
-      list.erase(std::find_if(list.begin(), list.end(), [&](const Entry& e) { return e.id == id; }));
+  /// Replaces St(p_w) by `added`, the new triangles of p_w's removal; the MT indices of the
+  /// star's triangles go to `star_ids`. Reads and changes the lists of p_w and of its link
+  /// only.
+  void replace_star(std::uint32_t w, const std::vector<Tri>& added, std::vector<std::uint32_t>& star_ids) {
+    star_ids.clear();
+    std::vector<Entry>& at_w = incident_[w];
+    for (const Entry& e : at_w) {
+      star_ids.push_back(id(e));
+      for (std::uint32_t v : e.t) {
+        if (v == w) continue;
+        std::vector<Entry>& list = incident_[v];
+        list.erase(std::find_if(list.begin(), list.end(),
+                                [&](const Entry& x) { return x.creator == e.creator && x.k == e.k; }));
+      }
     }
+    at_w.clear();
+    for (std::uint32_t k = 0; k < added.size(); ++k) {
+      for (std::uint32_t v : added[k]) incident_[v].push_back({w, k, added[k]});
+    }
+  }
+
+  /// p_w's removal, whose replace_star gave `star_ids`, as MT node `node`: its new triangles
+  /// get their indices (in order), the star's triangles their destroyer.
+  void record(MultiTriangulation& mt, std::uint32_t w, const std::vector<Tri>& added,
+              const std::vector<std::uint32_t>& star_ids, std::uint32_t node) {
+    first_id_[w] = static_cast<std::uint32_t>(mt.triangles.size());
+    for (const Tri& t : added) mt.triangles.push_back({t, node, none});
+    for (std::uint32_t id : star_ids) mt.triangles[id].destroyer = node;
   }
 
   /// Whether the canonical triangle t is alive.
@@ -82,7 +107,14 @@ class Combination {
   [[nodiscard]] const std::vector<Entry>& incident(std::uint32_t v) const { return incident_[v]; }
 
  private:
+  // The MT index of an entry's triangle (its creator is in the MT already: a step whose
+  // triangles another removes comes before it, in the MT too).
+  [[nodiscard]] std::uint32_t id(const Entry& e) const {
+    return e.creator == root ? e.k : first_id_[e.creator] + e.k;
+  }
+
   std::vector<std::vector<Entry>> incident_;
+  std::vector<std::uint32_t> first_id_;  // MT index of the first new triangle of p_w's removal
 };
 
 // Morton codes (21 bits per axis) of points in their bounding box.
@@ -917,7 +949,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     }
     if (!stats.initial_from_clustering) initial = std::move(from_rdt);
   }
-  for (const Tri& t : initial) current.add(mt, t, 0);
+  for (const Tri& t : initial) current.add_root(mt, t);
   stats.root_triangles = mt.triangles.size();
   // Neither is read again: their memory goes to what the decimation allocates.
   rdt = RestrictedDelaunayResult{};
@@ -1007,18 +1039,22 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   // 1.6 per root triangle on the data meshes): no reallocation in the middle of the decimation.
   mt.nodes.reserve(std::size_t{n} + 1);
   mt.triangles.reserve(3 * mt.triangles.size());
-  const auto commit = [&](std::uint32_t w, const std::vector<Tri>& new_triangles) {
+  // The MT node of an accepted removal of p_w, once C's star of p_w went to `new_triangles`
+  // (replace_star gave `star`).
+  const auto record = [&](std::uint32_t w, const std::vector<Tri>& new_triangles,
+                          const std::vector<std::uint32_t>& star) {
     const auto node = static_cast<std::uint32_t>(mt.nodes.size());
     const Sample& s = samples[w];
     // Proposition 6: a front with this node applied lacks p_w, so its largest complete
     // graded prefix is at most P_{w} = {p_0..p_{w-1}} and its Hausdorff bound is that
     // prefix's covering radius, the beta recorded with p_{w-1}.
     mt.nodes.push_back({w, s.level, s.alpha, s.beta, samples[w - 1].beta});
-    star_ids.clear();
-    for (const Combination::Entry& e : current.incident(w)) star_ids.push_back(e.id);
-    for (std::uint32_t id : star_ids) current.remove(mt, id, node);
-    for (const Tri& t : new_triangles) current.add(mt, t, node);
+    current.record(mt, w, new_triangles, star, node);
     ++stats.removed;
+  };
+  const auto commit = [&](std::uint32_t w, const std::vector<Tri>& new_triangles) {
+    current.replace_star(w, new_triangles, star_ids);
+    record(w, new_triangles, star_ids);
   };
   // St(p_w, C), sorted (as St(p_w, D_w) is).
   const auto star_in_c = [&](std::uint32_t w) {
@@ -1147,6 +1183,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     std::vector<std::uint32_t> touch;
     std::vector<Tri> star_c;
     std::vector<Tri> added;
+    std::vector<std::uint32_t> star_ids;  // of an accepted step, whose star in C is replaced already
     Clustering::Removal removal;
   };
   // Read only.
@@ -1169,6 +1206,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     plan.verdict = judge(w, plan.star_c, hole, plan.removal.moved, plan.added, clustering_label);
     if (plan.verdict == Verdict::accepted) {
       plan.kind = Planned::Kind::accepted;
+      current.replace_star(w, plan.added, plan.star_ids);  // the lists of its touch set only
       return;
     }
     if (refinable(plan.verdict, plan.removal.moved.size(), hole)) plan.kind = Planned::Kind::refine;
@@ -1271,7 +1309,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
           (void)step(w, touch, &plan.verdict);
           break;
         case Planned::Kind::accepted:
-          commit(w, plan.added);
+          record(w, plan.added, plan.star_ids);
           break;
         case Planned::Kind::deferred:
           break;
