@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "hpdsmt/mesh/vec3.h"
+#include "huge_page_arena.h"
 
 namespace hpdsmt::delaunay_detail {
 
@@ -37,13 +38,87 @@ using Point = Kernel::Point_3;
 using ExactKernel = CGAL::Exact_predicates_exact_constructions_kernel;
 using ToExact = CGAL::Cartesian_converter<Kernel, ExactKernel>;
 // Vertex info: the index of the point. Cell info: the index of the cell's circumcenter.
-using VertexBase = CGAL::Triangulation_vertex_base_with_info_3<std::uint32_t, Kernel>;
-using CellBase = CGAL::Triangulation_cell_base_with_info_3<std::uint32_t, Kernel,
-                                                            CGAL::Delaunay_triangulation_cell_base_3<Kernel>>;
+// Classes of their own (CGAL's bases with info, rebound as CGAL's are), so that the memory
+// the parallel triangulation takes for them comes from the huge-page arena
+// (huge_page_arena.h; the allocator below).
+template <class TdsOf = void>
+struct VertexBaseOf
+    : CGAL::Triangulation_vertex_base_with_info_3<
+          std::uint32_t, Kernel,
+          CGAL::Triangulation_vertex_base_3<Kernel, CGAL::Triangulation_ds_vertex_base_3<TdsOf>>> {
+  using CGAL::Triangulation_vertex_base_with_info_3<
+      std::uint32_t, Kernel,
+      CGAL::Triangulation_vertex_base_3<Kernel, CGAL::Triangulation_ds_vertex_base_3<TdsOf>>>::
+      Triangulation_vertex_base_with_info_3;
+  template <class Tds2>
+  struct Rebind_TDS {
+    using Other = VertexBaseOf<Tds2>;
+  };
+};
+template <class TdsOf = void>
+struct CellBaseOf
+    : CGAL::Triangulation_cell_base_with_info_3<
+          std::uint32_t, Kernel,
+          CGAL::Delaunay_triangulation_cell_base_3<
+              Kernel, CGAL::Triangulation_cell_base_3<Kernel, CGAL::Triangulation_ds_cell_base_3<TdsOf>>>> {
+  using CGAL::Triangulation_cell_base_with_info_3<
+      std::uint32_t, Kernel,
+      CGAL::Delaunay_triangulation_cell_base_3<
+          Kernel, CGAL::Triangulation_cell_base_3<Kernel, CGAL::Triangulation_ds_cell_base_3<TdsOf>>>>::
+      Triangulation_cell_base_with_info_3;
+  template <class Tds2>
+  struct Rebind_TDS {
+    using Other = CellBaseOf<Tds2>;
+  };
+};
+using VertexBase = VertexBaseOf<>;
+using CellBase = CellBaseOf<>;
 // Points go in in parallel (insert_sites). The triangulation does not depend on the
 // insertion order: CGAL breaks cospherical ties by a symbolic perturbation of the points
 // (Devillers and Teillaud), so the cells are the same, only their storage order varies;
 // every user reads them in an order-free way or sorts what it gathers.
+}  // namespace hpdsmt::delaunay_detail
+
+// CGAL's parallel triangulation allocates its cells and vertices with tbb::scalable_allocator
+// (hard-wired in Triangulation_data_structure_3): for the classes above, that allocator takes
+// its blocks from the huge-page arena.
+namespace tbb::detail::d1 {
+template <class TdsOf>
+class scalable_allocator<hpdsmt::delaunay_detail::CellBaseOf<TdsOf>>
+    : public std::allocator<hpdsmt::delaunay_detail::CellBaseOf<TdsOf>> {
+ public:
+  using value_type = hpdsmt::delaunay_detail::CellBaseOf<TdsOf>;
+  scalable_allocator() = default;
+  template <class U>
+  explicit scalable_allocator(const scalable_allocator<U>& /*other*/) {}
+  value_type* allocate(std::size_t n) {
+    return static_cast<value_type*>(hpdsmt::delaunay_detail::arena_allocate(n * sizeof(value_type)));
+  }
+  void deallocate(value_type* p, std::size_t n) noexcept {
+    hpdsmt::delaunay_detail::arena_deallocate(p, n * sizeof(value_type));
+  }
+  friend bool operator==(const scalable_allocator&, const scalable_allocator&) { return true; }
+};
+template <class TdsOf>
+class scalable_allocator<hpdsmt::delaunay_detail::VertexBaseOf<TdsOf>>
+    : public std::allocator<hpdsmt::delaunay_detail::VertexBaseOf<TdsOf>> {
+ public:
+  using value_type = hpdsmt::delaunay_detail::VertexBaseOf<TdsOf>;
+  scalable_allocator() = default;
+  template <class U>
+  explicit scalable_allocator(const scalable_allocator<U>& /*other*/) {}
+  value_type* allocate(std::size_t n) {
+    return static_cast<value_type*>(hpdsmt::delaunay_detail::arena_allocate(n * sizeof(value_type)));
+  }
+  void deallocate(value_type* p, std::size_t n) noexcept {
+    hpdsmt::delaunay_detail::arena_deallocate(p, n * sizeof(value_type));
+  }
+  friend bool operator==(const scalable_allocator&, const scalable_allocator&) { return true; }
+};
+}  // namespace tbb::detail::d1
+
+namespace hpdsmt::delaunay_detail {
+
 using Tds = CGAL::Triangulation_data_structure_3<VertexBase, CellBase, CGAL::Parallel_tag>;
 using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
 

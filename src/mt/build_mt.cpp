@@ -264,7 +264,7 @@ class Clustering {
     for (std::uint32_t v : r.moved) label_[v] = none;
     r.assigned.clear();
     DirectAccess access{*this, &r.assigned};
-    grow_with(r.seeds, r.moved.size() >= kBinnedFrom ? q.binned_ : q.heap_, access);
+    grow_with(r.seeds, r.moved.size() >= binned_from ? q.binned_ : q.heap_, access);
   }
   void restore(std::uint32_t p, Removal& r) {
     for (auto it = r.assigned.rbegin(); it != r.assigned.rend(); ++it) members_[*it].pop_back();
@@ -468,7 +468,7 @@ class Clustering {
 
  public:
   /// The pending seeds of the removals one thread runs side by side: a heap for the small
-  /// cells, binned for the large ones (from kBinnedFrom vertices).
+  /// cells, binned for the large ones (from binned_from vertices).
   class Queues {
     friend class Clustering;
     SeedQueue heap_{/*binned=*/false};
@@ -584,7 +584,7 @@ class Clustering {
   }
 
   static constexpr double inf = std::numeric_limits<double>::infinity();
-  static constexpr std::size_t kBinnedFrom = 256;  // cells from this size grow with the binned queue
+  static constexpr std::size_t binned_from = 256;  // cells from this size grow with the binned queue
   TriangleMesh dense_;
   std::vector<RingSpan> ring_span_;
   std::vector<std::uint32_t> ring_;
