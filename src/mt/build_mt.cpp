@@ -365,9 +365,11 @@ class Clustering {
     }
     std::sort(patch.begin(), patch.end());
     patch.erase(std::unique(patch.begin(), patch.end()), patch.end());
-    std::vector<std::uint32_t> changed;  // the vertices of the patch: their rings change
-    for (const Face f : patch) {
-      for (const Vertex x : dense_.vertices(f)) changed.push_back(x.idx);
+    // The vertices of the patch, whose rings change: V_p and its neighbours (read from the
+    // rings, which cost fewer cache misses than the halfedges).
+    std::vector<std::uint32_t> changed(members(p).begin(), members(p).end());
+    for (std::uint32_t v : members(p)) {
+      for (std::uint32_t u : ring(v)) changed.push_back(u);
     }
     std::sort(changed.begin(), changed.end());
     changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
