@@ -531,9 +531,7 @@ class Clustering {
     std::vector<std::uint32_t>* assigned;  // record into it and into the member lists, if set
     std::uint32_t& best(std::uint32_t v) const { return c.best_[v]; }
     /// The pending seed of v when v has no label yet, else nullptr.
-    std::uint32_t* pending(std::uint32_t v) const {
-      return c.label_[v] == none ? &c.best_[v] : nullptr;
-    }
+    std::uint32_t* pending(std::uint32_t v) const { return c.label_[v] == none ? &c.best_[v] : nullptr; }
     void prefetch(std::uint32_t v) const { __builtin_prefetch(&c.label_[v]); }
     /// Gives v the label p when it has none yet; false (nothing done) when it has one.
     bool claim(std::uint32_t v, std::uint32_t p) const {
