@@ -24,6 +24,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -73,6 +74,13 @@ struct CellBaseOf
 };
 using VertexBase = VertexBaseOf<>;
 using CellBase = CellBaseOf<>;
+// Whether T is one of those classes (read from its template alone: T may be incomplete).
+template <class T>
+struct ArenaAllocated : std::false_type {};
+template <class TdsOf>
+struct ArenaAllocated<VertexBaseOf<TdsOf>> : std::true_type {};
+template <class TdsOf>
+struct ArenaAllocated<CellBaseOf<TdsOf>> : std::true_type {};
 // Points go in in parallel (insert_sites). The triangulation does not depend on the
 // insertion order: CGAL breaks cospherical ties by a symbolic perturbation of the points
 // (Devillers and Teillaud), so the cells are the same, only their storage order varies;
@@ -80,38 +88,22 @@ using CellBase = CellBaseOf<>;
 }  // namespace hpdsmt::delaunay_detail
 
 // CGAL's parallel triangulation allocates its cells and vertices with tbb::scalable_allocator
-// (hard-wired in Triangulation_data_structure_3): for the classes above, that allocator takes
-// its blocks from the huge-page arena.
+// (hard-wired in Triangulation_data_structure_3): for the classes above (ArenaAllocated), that
+// allocator takes its blocks from the huge-page arena.
 namespace tbb::detail::d1 {
-template <class TdsOf>
-class scalable_allocator<hpdsmt::delaunay_detail::CellBaseOf<TdsOf>>
-    : public std::allocator<hpdsmt::delaunay_detail::CellBaseOf<TdsOf>> {
+template <class T>
+requires hpdsmt::delaunay_detail::ArenaAllocated<T>::value class scalable_allocator<T>
+    : public std::allocator<T> {
  public:
-  using value_type = hpdsmt::delaunay_detail::CellBaseOf<TdsOf>;
+  using value_type = T;
   scalable_allocator() = default;
   template <class U>
   explicit scalable_allocator(const scalable_allocator<U>& /*other*/) {}
-  value_type* allocate(std::size_t n) {
-    return static_cast<value_type*>(hpdsmt::delaunay_detail::arena_allocate(n * sizeof(value_type)));
+  T* allocate(std::size_t n) {
+    return static_cast<T*>(hpdsmt::delaunay_detail::arena_allocate(n * sizeof(T)));
   }
-  void deallocate(value_type* p, std::size_t n) noexcept {
-    hpdsmt::delaunay_detail::arena_deallocate(p, n * sizeof(value_type));
-  }
-  friend bool operator==(const scalable_allocator&, const scalable_allocator&) { return true; }
-};
-template <class TdsOf>
-class scalable_allocator<hpdsmt::delaunay_detail::VertexBaseOf<TdsOf>>
-    : public std::allocator<hpdsmt::delaunay_detail::VertexBaseOf<TdsOf>> {
- public:
-  using value_type = hpdsmt::delaunay_detail::VertexBaseOf<TdsOf>;
-  scalable_allocator() = default;
-  template <class U>
-  explicit scalable_allocator(const scalable_allocator<U>& /*other*/) {}
-  value_type* allocate(std::size_t n) {
-    return static_cast<value_type*>(hpdsmt::delaunay_detail::arena_allocate(n * sizeof(value_type)));
-  }
-  void deallocate(value_type* p, std::size_t n) noexcept {
-    hpdsmt::delaunay_detail::arena_deallocate(p, n * sizeof(value_type));
+  void deallocate(T* p, std::size_t n) noexcept {
+    hpdsmt::delaunay_detail::arena_deallocate(p, n * sizeof(T));
   }
   friend bool operator==(const scalable_allocator&, const scalable_allocator&) { return true; }
 };
@@ -122,9 +114,11 @@ namespace hpdsmt::delaunay_detail {
 using Tds = CGAL::Triangulation_data_structure_3<VertexBase, CellBase, CGAL::Parallel_tag>;
 using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
 
-// A triangulation that, once destroyed, hands its memory back to the system: CGAL's
-// concurrent containers allocate through TBB's scalable allocator, whose pools would keep
-// it for no one else (the later phases allocate with malloc), raising the peak by its size.
+// A triangulation that, once destroyed, hands its memory back to the system: its cells and
+// vertices live in the huge-page arena, which gives its regions back with the last block;
+// what else the parallel insertion allocates through TBB's scalable allocator is handed back
+// from TBB's pools, which would keep it for no one else (the later phases allocate with
+// malloc).
 struct ScopedDelaunay {
   Delaunay dt;
   ScopedDelaunay() = default;
@@ -153,8 +147,12 @@ inline bool lex_less(const Vec3& a, const Vec3& b) {
   return a.z < b.z;
 }
 
-inline Vec3 to_vec3(const Point& p) { return {p.x(), p.y(), p.z()}; }
-inline Point to_point(const Vec3& p) { return {p.x, p.y, p.z}; }
+inline Vec3 to_vec3(const Point& p) {
+  return {p.x(), p.y(), p.z()};
+}
+inline Point to_point(const Vec3& p) {
+  return {p.x, p.y, p.z};
+}
 
 // Circumcenter of the tetrahedron q (corners in a canonical order, so the result does not
 // depend on the cell's vertex order). Grids and symmetric shapes are full of nearly
@@ -209,15 +207,16 @@ inline CellCenters cell_centers(const Delaunay& dt) {
     std::sort(q.begin(), q.end(), lex_less);
     return q;
   };
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
-    for (std::size_t i = range.begin(); i < range.end(); ++i) {
-      if (dt.is_infinite(out.cells[i])) {
-        out.infinite[i] = 1;
-      } else if (!inexact_circumcenter(corners(i), out.centers[i])) {
-        flat[i] = 1;
-      }
-    }
-  });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t i = range.begin(); i < range.end(); ++i) {
+                        if (dt.is_infinite(out.cells[i])) {
+                          out.infinite[i] = 1;
+                        } else if (!inexact_circumcenter(corners(i), out.centers[i])) {
+                          flat[i] = 1;
+                        }
+                      }
+                    });
   const ToExact to_exact;
   for (std::size_t i = 0; i < n; ++i) {
     if (flat[i] != 0) out.centers[i] = circumcenter(corners(i), to_exact);

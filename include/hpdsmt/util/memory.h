@@ -22,7 +22,9 @@ bool reset_peak_rss();
 /// Transparent huge pages for this process's large allocations. The pipeline's arrays (some
 /// 400 MB for bunny00) faulted in 4 KiB pages cost 0.4-0.7 s of page faults on a virtual
 /// machine; 2 MiB pages cut that to a few hundred faults (docs/build-mt.md, *Huge pages*).
-/// TBB's scalable allocator (CGAL's parallel triangulation) is switched in place. glibc's malloc
+/// TBB's scalable allocator is switched in place (it takes huge pages only where the system
+/// gives them to everything; CGAL's triangulation cells are not there but in the arena of
+/// src/geometry/huge_page_arena.h). glibc's malloc
 /// reads its switch, the tunable `glibc.malloc.hugetlb=1`, only when a program starts, so this
 /// re-executes the program once (`/proc/self/exe`, the same arguments) with the tunable added to
 /// GLIBC_TUNABLES, when all of these hold: the system gives huge pages on request
