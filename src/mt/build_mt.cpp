@@ -204,7 +204,8 @@ class Clustering {
       proxy_position_.push_back(dense_.position(Vertex(proxy_vertex[p])));
     }
     SeedQueue queue(/*binned=*/true);
-    grow(seeds, queue, /*record=*/false);
+    DirectAccess access{*this, nullptr};
+    grow_with(seeds, queue, access);
     // The member lists in one pass, in vertex order, rather than ~10^5 lists grown one
     // vertex at a time in the growth's global order.
     std::vector<std::uint32_t> size(members_.size(), 0);
@@ -229,11 +230,9 @@ class Clustering {
   /// St(p, D): the Delaunay triangles at p read from the faces around V_p (Fig. 7), sorted.
   /// The same pass notes the seeds that remove(p) starts from, while the clusters stay as
   /// they are.
-  /// With `touch`, also the proxies a removal of p reads and changes: p and the labels next
-  /// to V_p, sorted.
   /// (The result is a per-thread buffer, valid until the thread's next star().)
-  const std::vector<Tri>& star(std::uint32_t p, std::vector<std::uint32_t>* touch = nullptr) {
-    const std::vector<Tri>& out = star_into(p, seeds_, touch);
+  const std::vector<Tri>& star(std::uint32_t p) {
+    const std::vector<Tri>& out = star_into(p, own_.seeds, nullptr);
     seeds_of_ = p;
     return out;
   }
@@ -263,7 +262,7 @@ class Clustering {
     members_[p] = {};
     for (std::uint32_t v : r.moved) label_[v] = none;
     r.assigned.clear();
-    DirectAccess access{*this, &r.assigned};
+    DirectAccess access{*this, &r.assigned};  // recorded, for restore()
     grow_with(r.seeds, r.moved.size() >= binned_from ? q.binned_ : q.heap_, access);
   }
   void restore(std::uint32_t p, Removal& r) {
@@ -280,26 +279,21 @@ class Clustering {
     if (best_.size() < label_.size()) best_.resize(label_.size(), none);
   }
 
-  /// Removes proxy p: its vertices go to the neighbouring clusters by region growing.
-  /// Returns the vertices that changed (the old V_p).
-  std::vector<std::uint32_t> remove(std::uint32_t p) {
-    std::vector<std::uint32_t> moved = std::move(members_[p]);
-    members_[p].clear();
-    if (seeds_of_ != p) {  // the seeds star(p) noted, unless the clusters changed since
-      seeds_.clear();
-      for (std::uint32_t v : moved) {
-        const Vec3& x = dense_.position(Vertex(v));
-        for (std::uint32_t u : ring(v)) {
-          const std::uint32_t l = label_[u];
-          if (l != p) seeds_.push_back({squared_distance(proxy_position_[l], x), v, l});
-        }
-      }
-    }
+  /// Removes proxy p: its vertices go to the neighbouring clusters by region growing (from
+  /// the seeds star(p) noted, unless the clusters changed since). Returns the vertices that
+  /// changed (the old V_p), valid until the next remove() or restore().
+  const std::vector<std::uint32_t>& remove(std::uint32_t p) {
+    if (seeds_of_ != p) (void)star_into(p, own_.seeds, nullptr);
     seeds_of_ = none;
-    for (std::uint32_t v : moved) label_[v] = none;
-    assigned_.clear();
-    grow(seeds_, queue_, /*record=*/true);
-    return moved;
+    if (best_.size() < label_.size()) best_.resize(label_.size(), none);
+    remove(p, own_, own_queues_);
+    return own_.moved;
+  }
+  /// Undoes remove(p): the vertices it returned go back to p, and the member lists of the
+  /// clusters that took them drop them again (growth only appended to them).
+  void restore(std::uint32_t p) {
+    seeds_of_ = none;
+    restore(p, own_);
   }
 
  private:
@@ -335,17 +329,6 @@ class Clustering {
   }
 
  public:
-
-  /// Undoes remove(p): the vertices it returned go back to p, and the member lists of the
-  /// clusters that took them drop them again (growth only appended to them).
-  void restore(std::uint32_t p, const std::vector<std::uint32_t>& moved) {
-    seeds_of_ = none;
-    for (auto it = assigned_.rbegin(); it != assigned_.rend(); ++it) members_[*it].pop_back();
-    assigned_.clear();
-    for (std::uint32_t v : moved) label_[v] = p;
-    members_[p] = moved;
-  }
-
   /// Cluster refinement (§6.4.1, step 2): one adaptive sqrt3 step without smoothing on M_p,
   /// the faces with a vertex whose proxy is p; the new vertices (centroids of those faces)
   /// get proxy p, as the paper resets V_p to p before refining. That keeps D exactly as it
@@ -518,12 +501,6 @@ class Clustering {
   // smaller in (distance, proxy): that seed pops first, so the outcome is the same as with
   // every push kept, with far fewer heap operations. The outcome does not depend on the
   // order of the seeds (the heap orders them totally).
-  // `record`: append each assigned vertex to its member list and to assigned_ (for restore).
-  void grow(const std::vector<Seed>& seeds, SeedQueue& queue, bool record) {
-    if (best_.size() < label_.size()) best_.resize(label_.size(), none);
-    DirectAccess access{*this, record ? &assigned_ : nullptr};
-    grow_with(seeds, queue, access);
-  }
 
   // The labels and pending seeds a growth reads and writes.
   struct DirectAccess {
@@ -591,10 +568,9 @@ class Clustering {
   std::vector<Vec3> proxy_position_;
   std::vector<std::uint32_t> label_;
   std::vector<std::vector<std::uint32_t>> members_;
-  std::vector<std::uint32_t> assigned_;  // the proxy of each vertex the last growth assigned, in order
-  std::vector<Seed> seeds_;            // the seeds of remove(), reused
-  std::uint32_t seeds_of_ = none;      // the proxy whose removal seeds_ holds (noted by star())
-  SeedQueue queue_{/*binned=*/true};   // reused by the growths of remove()
+  Removal own_;                    // remove()'s seeds (noted by star()), old cell and undo record
+  std::uint32_t seeds_of_ = none;  // the proxy whose removal own_.seeds holds
+  Queues own_queues_;              // remove()'s
   // The proxy of the best pending seed of each unlabelled vertex during a growth (none
   // otherwise); the seed's distance is that of the vertex to the proxy.
   std::vector<std::uint32_t> best_;
@@ -1030,8 +1006,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   };
 
   // Algorithm 1: w = h down to 2, p_w = graded sample w - 1 (0-based). One step, as the
-  // paper has it; returns whether it changed the clustering or C (then `touch`, the proxies
-  // it read and changed, is filled).
+  // paper has it.
   const auto clustering_label = [&](std::uint32_t v) { return clusters.label(v); };
   std::vector<Tri> added;
   std::vector<std::uint32_t> star_ids;  // commit's scratch
@@ -1111,18 +1086,18 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   };
   // `tried`: the verdict this very step gave from this state, run beside others (see the
   // windows below) and undone, one that cluster refinement may undo: the step then goes
-  // straight to the refinement (`touch` is not filled).
-  const auto step = [&](std::uint32_t w, std::vector<std::uint32_t>& touch, const Verdict* tried = nullptr) {
+  // straight to the refinement.
+  const auto step = [&](std::uint32_t w, const Verdict* tried = nullptr) {
     std::vector<Tri> star_c;
     if (tried == nullptr) {
       // St(p_w, D_w), read before the clusters change.
-      const std::vector<Tri>& star_d = clusters.star(w, &touch);
+      const std::vector<Tri>& star_d = clusters.star(w);
       star_c = star_in_c(w);
       if (star_d != star_c || star_c.empty()) {
         keep(w, &BuildStats::kept_mismatch);
         // The paper's D moves on without p_w (§6.4.3); by default p_w stays in D as in C.
         if (!options.conflicts_stay_in_clustering) (void)clusters.remove(w);
-        return !options.conflicts_stay_in_clustering;
+        return;
       }
     } else {
       star_c = star_in_c(w);
@@ -1132,30 +1107,24 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     // outcome and runs.)
     if (tried == nullptr && options.conflicts_stay_in_clustering && hopeless_before_regrowth(w, hole)) {
       count_kept(w, Verdict::shape);
-      return false;
+      return;
     }
     // D_{w-1}, then cluster refinement (§6.4.1) while the new triangles fail a check: reset
     // V_w to p_w, refine M_w by sqrt3, regrow, up to n_r times.
-    std::vector<std::uint32_t> moved;  // V_w while it is removed, else empty
-    bool removed = false;
-    Verdict verdict = Verdict::accepted;
+    bool removed = false;  // V_w is removed (the tried verdict comes with V_w restored)
     std::size_t cluster_size = clusters.members(w).size();
+    Verdict verdict = tried != nullptr ? *tried : Verdict::accepted;
     if (tried == nullptr) {
-      moved = clusters.remove(w);
+      verdict = judge(w, star_c, hole, clusters.remove(w), added, clustering_label);
       removed = true;
-      verdict = judge(w, star_c, hole, moved, added, clustering_label);
-    } else {
-      verdict = *tried;
     }
-    bool refined = false;
     for (int round = 0; round < options.refinement_levels && refinable(verdict, cluster_size, hole);
          ++round) {
-      if (removed) clusters.restore(w, moved);
+      if (removed) clusters.restore(w);
       stats.refined_faces += clusters.refine(w);
       ++stats.refinements;
       if (round == 0) ++stats.refined_removals;
-      refined = true;
-      moved = clusters.remove(w);
+      const std::vector<std::uint32_t>& moved = clusters.remove(w);
       removed = true;
       cluster_size = moved.size();
       verdict = judge(w, star_c, hole, moved, added, clustering_label);
@@ -1163,11 +1132,10 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     }
     if (verdict != Verdict::accepted) {
       count_kept(w, verdict);
-      if (options.conflicts_stay_in_clustering && removed) clusters.restore(w, moved);
-      return refined || !options.conflicts_stay_in_clustering;
+      if (options.conflicts_stay_in_clustering && removed) clusters.restore(w);
+      return;
     }
     commit(w, added);
-    return true;
   };
 
   // Side-by-side removals (docs/build-mt.md): the stars and touch sets of a window of the next
@@ -1218,7 +1186,6 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
   std::vector<Planned> plans;
   std::vector<std::uint32_t> seen_in(n, 0);  // seen_in[p] == window: p is in a touch set of the window
   std::uint32_t window_id = 0;
-  std::vector<std::uint32_t> touch;
   // The refused vertices whose star in C changed since they were last tried are tried again
   // (finest first, as Algorithm 1 goes), each a step like any other: a removal that now
   // passes every check becomes a node after the ones that changed its star.
@@ -1237,7 +1204,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
       }
       const std::size_t removed = stats.removed;
       retrying = &h;
-      (void)step(h.w, touch);
+      step(h.w);
       retrying = nullptr;
       if (stats.removed > removed) {
         --(stats.*(h.reason));
@@ -1261,7 +1228,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
     if (retry) k = std::min(k, w - level_first[samples[w].level] + 1);
     if (k == 1) {
       if ((n - 1 - w) % 256 == 0) report_progress(options.progress, "decimation", static_cast<double>(n - 1 - w) / n);
-      (void)step(w, touch);
+      step(w);
       --w;
       continue;
     }
@@ -1294,7 +1261,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
       Planned& plan = plans[i];
       if (plan.kind == Planned::Kind::deferred) {
         ++stats.steps_deferred;
-        (void)step(w, touch);
+        step(w);
         continue;
       }
       ++stats.steps_side_by_side;
@@ -1306,7 +1273,7 @@ BuildResult build_mt(const TriangleMesh& input, const SamplingResult& sampling, 
           count_kept(w, plan.verdict);
           break;
         case Planned::Kind::refine:
-          (void)step(w, touch, &plan.verdict);
+          step(w, &plan.verdict);
           break;
         case Planned::Kind::accepted:
           record(w, plan.added, plan.star_ids);
