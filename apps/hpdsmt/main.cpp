@@ -65,7 +65,6 @@ void add_void_filling_option(CLI::App& command, VoidFilling& value) {
       ->default_str(void_filling_name(SamplingOptions{}.void_filling));
 }
 
-
 void add_fill_holes_flag(CLI::App& command, bool& flag) {
   command.add_flag(
       "--fill-holes", flag,
